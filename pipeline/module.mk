@@ -1,0 +1,12 @@
+# pipeline/: per-case rules, demo, benchmarks and studies.
+
+# The README's main command: set up, build, run the default case.
+demo: deps
+	$(Q)$(MAKE) --no-print-directory all
+	$(Q)pipeline/demo
+
+bench: all
+	$(Q)pipeline/bench
+
+verify: all
+	$(Q)FINESSE_BIN=$(abspath $(BIN)) FINESSE_VERIFY=1 tests/run $(TEST_BINS)
