@@ -10,3 +10,6 @@ bench: all
 
 verify: all
 	$(Q)FINESSE_BIN=$(abspath $(BIN)) FINESSE_VERIFY=1 tests/run $(TEST_BINS)
+
+# Per-case rules (runs/<case>/...), owned by the meshing and pipeline work.
+-include pipeline/cases.mk
