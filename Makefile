@@ -122,13 +122,17 @@ test: deps
 	$(Q)$(MAKE) --no-print-directory all
 	$(Q)$(MAKE) --no-print-directory test-only
 
+# OpenBLAS runs single-threaded under our OpenMP loops; the rendering tests pin llvmpipe.
+TEST_ENV = OPENBLAS_NUM_THREADS=1 GALLIUM_DRIVER=llvmpipe FINESSE_BIN=$(abspath $(BIN)) FINESSE_BUILD=$(abspath $(BUILD))
+
 test-only: $(STAGE_BINS) $(TEST_BINS)
-	$(Q)FINESSE_BIN=$(abspath $(BIN)) FINESSE_BUILD=$(abspath $(BUILD)) tests/run $(TEST_BINS)
+	$(Q)$(TEST_ENV) $(TEST_ENV_EXTRA) tests/run $(TEST_BINS)
 
 # Same tests under ASan + UBSan, built apart so that the normal build stays.
 asan: deps
 	$(Q)$(MAKE) --no-print-directory BUILD=build-asan BIN=build-asan/bin OPT="-O1 -g -fno-omit-frame-pointer" \
-	    SANITIZE="-fsanitize=address,undefined -fno-sanitize-recover=all" test-only
+	    SANITIZE="-fsanitize=address,undefined -fno-sanitize-recover=all" \
+	    TEST_ENV_EXTRA="ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(abspath tests/lsan.supp)" test-only
 
 clean:
 	rm -rf $(BUILD) build-asan $(BIN)

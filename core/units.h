@@ -17,6 +17,7 @@ enum fin_dimension {
     FIN_DIM_STIFFNESS,     /**< MPa/mm (penalty: traction per gap) */
     FIN_DIM_FORCE_PER_LENGTH, /**< N/mm (line loads, spring stiffness) */
     FIN_DIM_ANGLE,         /**< rad (deg accepted) */
+    FIN_DIM_RATE,          /**< 1/s (mass-proportional Rayleigh damping; Hz accepted) */
     FIN_DIM_COUNT_         /**< number of dimensions (not a dimension) */
 };
 
@@ -24,6 +25,8 @@ enum fin_dimension {
 const char *fin_dimension_unit(enum fin_dimension dimension);
 /** Human name of a dimension ("length", "stress", ...). */
 const char *fin_dimension_name(enum fin_dimension dimension);
+/** An example value with a usual unit ("13.3 kPa"; "" for none), for messages. */
+const char *fin_dimension_example(enum fin_dimension dimension);
 
 /**
  * Parse "13.3 kPa" (number, optional space, unit) for @p dimension into the

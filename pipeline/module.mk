@@ -9,7 +9,7 @@ bench: all
 	$(Q)pipeline/bench
 
 verify: all
-	$(Q)FINESSE_BIN=$(abspath $(BIN)) FINESSE_VERIFY=1 tests/run $(TEST_BINS)
+	$(Q)$(TEST_ENV) FINESSE_VERIFY=1 tests/run $(TEST_BINS)
 
 # Per-case rules (runs/<case>/...), owned by the meshing and pipeline work.
 -include pipeline/cases.mk

@@ -1,0 +1,207 @@
+/* config_schema.c: THE table of every setting a case file may hold.
+ *
+ * One line per key, grouped by section.  Each line gives section, key, the
+ * default as it would be written in a case file (with its unit), the allowed
+ * range in internal units (mm, N, MPa, s, t/mm^3, rad; NULL: any) and the
+ * meaning, one sentence for the README's settings table (which is generated
+ * from this file by `finesse-settings table`; after editing run
+ * pipeline/update-readme-settings).  Defaults are parsed when a config is
+ * created: a default that does not parse aborts the program, and the tests
+ * create one, so a typo here fails `make test`.
+ *
+ * Sources of the defaults are given in the comments:
+ *   [paper]  reference/finesse-paper.tex (FEBio FINESSE), Sections 2.1-2.3;
+ *   [issue N] the project's issue N, where the value was chosen for a test;
+ *   [FEBio]  the FEBio 4 user manual's defaults.
+ *
+ * To add a key: add a line in its section with one of the macros below.
+ *   REAL(section, key, dimension, default, range, meaning)
+ *   INT(section, key, default, range, meaning)
+ *   BOOL(section, key, default, meaning)
+ *   TEXT(section, key, default, meaning)
+ *   CHOICE(section, key, default, "a|b|c", meaning)
+ *   WORDS(section, key, default, "a|b|c", meaning)       comma-separated subset
+ *   REALS(section, key, dimension, default, range, meaning) comma-separated list
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "config.h"
+
+#include <stddef.h>
+
+#define REAL(s, k, dim, def, range, meaning)                                                      \
+    {s, k, FIN_KEY_REAL, FIN_DIM_##dim, def, NULL, meaning, range}
+#define INT(s, k, def, range, meaning) {s, k, FIN_KEY_INT, FIN_DIM_NONE, def, NULL, meaning, range}
+#define BOOL(s, k, def, meaning) {s, k, FIN_KEY_BOOL, FIN_DIM_NONE, def, NULL, meaning, NULL}
+#define TEXT(s, k, def, meaning) {s, k, FIN_KEY_STRING, FIN_DIM_NONE, def, NULL, meaning, NULL}
+#define CHOICE(s, k, def, choices, meaning)                                                       \
+    {s, k, FIN_KEY_CHOICE, FIN_DIM_NONE, def, choices, meaning, NULL}
+#define WORDS(s, k, def, choices, meaning)                                                        \
+    {s, k, FIN_KEY_CHOICE_LIST, FIN_DIM_NONE, def, choices, meaning, NULL}
+#define REALS(s, k, dim, def, range, meaning)                                                     \
+    {s, k, FIN_KEY_REAL_LIST, FIN_DIM_##dim, def, NULL, meaning, range}
+
+/* Common intervals (internal units). */
+#define POSITIVE "(0,inf)"
+#define NONNEGATIVE "[0,inf)"
+#define FRACTION "[0,1]"
+
+const fin_config_key fin_config_schema[] = {
+    /* --- [case]: what the case is and where its input files are.  File names are
+     * relative to the folder of the case file.  The defaults are the names in
+     * ../shared/data/texas-trivalve-1.1 (SlicerHeart exports). */
+    TEXT("case", "name", "", "Case name used in reports and figure titles; empty: the case folder's name."),
+    CHOICE("case", "kind", "real", "tc1|tc2|tc3|real", "Synthetic test case of the paper (Section 2.3) or a real (image-derived) valve."),
+    TEXT("case", "annulus", "annulus_diastole.mrk.json", "Mid-diastolic annulus curve (Slicer markups, closed curve)."),
+    TEXT("case", "free_edge", "free_edge_diastole.mrk.json", "Mid-diastolic free-edge curve (Slicer markups)."),
+    TEXT("case", "commissures", "commissures.mrk.json", "Commissure points on the annulus (Slicer markups point list)."),
+    TEXT("case", "free_edge_commissures", "commissures_free_edge.mrk.json", "Commissure points on the free edge (Slicer markups point list)."),
+    TEXT("case", "systolic_annulus", "annulus_systole.mrk.json", "Mid-systolic annulus curve, for the annular displacement (used when [loads] annulus_motion is on)."),
+    TEXT("case", "mesh", "", "Existing leaflet mesh to import and tag instead of lofting (e.g. reference.vtk); empty: loft the curves."),
+    TEXT("case", "medial_surface", "", "Mid-diastolic medial leaflet surface the loft is pulled onto (paper, Appendix B); empty: none."),
+    TEXT("case", "target", "target.vtk", "Mid-systolic target surface for shape enforcement (.vtk/.vtp/.stl/.ply/.vtkhdf)."),
+    /* Synthetic cases (finesse-synth, issue 4): the chordae file it writes, and the
+     * dimensions of the three test cases.  Defaults are TC3's (configs/tc3.ini gives
+     * the sources); configs/tc1.ini and tc2.ini set their own. */
+    TEXT("case", "systolic_commissures", "", "Commissure points on the mid-systolic annulus (point list); empty: the systolic control points with the numbers of the diastolic control points the commissures sit on."),
+    TEXT("case", "chordae", "chordae.json", "Chordae of a synthetic truth run: free-edge insertion points, the papillary tip of each, rest lengths (JSON written by finesse-synth)."),
+    INT("case", "curve_points", "40", "[3,10000]", "Control points per synthetic curve (per arc for tc2)."),
+    REAL("case", "radius", LENGTH, "10 mm", POSITIVE, "tc1: membrane radius."),
+    REAL("case", "orifice_radius", LENGTH, "12 mm", POSITIVE, "tc2: radius of the circle the two annulus arcs lie on."),
+    REAL("case", "leaflet_span", ANGLE, "100 deg", "(0,3.1416)", "tc2: angle subtended by each leaflet's annulus arc."),
+    REAL("case", "leaflet_height", LENGTH, "14 mm", POSITIVE, "tc2: leaflet height, annulus to free edge."),
+    REAL("case", "commissural_diameter", LENGTH, "34 mm", POSITIVE, "tc3: commissure-to-commissure annulus diameter."),
+    REAL("case", "septal_lateral_diameter", LENGTH, "26 mm", POSITIVE, "tc3: anterior-to-posterior (septal-lateral) annulus diameter."),
+    REAL("case", "anterior_depth", LENGTH, "6 mm", POSITIVE, "tc3: part of the septal-lateral diameter in front of the commissural line (the D-shape's flat side)."),
+    REAL("case", "annular_height_ratio", NONE, "0.15", NONNEGATIVE, "tc3: saddle height (highest minus lowest annulus point) over the commissural diameter."),
+    REAL("case", "anterior_height", LENGTH, "22 mm", POSITIVE, "tc3: anterior leaflet height at its middle."),
+    REAL("case", "posterior_height", LENGTH, "13 mm", POSITIVE, "tc3: posterior leaflet height at its middle."),
+    REAL("case", "commissure_height", LENGTH, "4 mm", POSITIVE, "tc3: leaflet height at the commissures."),
+    REAL("case", "leaflet_tilt", ANGLE, "15 deg", "[0,1.5708)", "tc2, tc3: inward tilt of the open leaflets from the valve axis."),
+    REAL("case", "papillary_depth", LENGTH, "22 mm", POSITIVE, "tc2, tc3: papillary muscle tips below the annular plane."),
+    REAL("case", "papillary_radius", LENGTH, "9.5 mm", NONNEGATIVE, "tc2: tips' distance from the axis toward their leaflet; tc3: tips' distance from the axis along the commissural line."),
+    REAL("case", "papillary_offset", LENGTH, "2 mm", NULL, "tc3: tips' shift toward the posterior annulus."),
+    INT("case", "chordae_count", "24", "[0,10000]", "tc2: chordae per leaflet; tc3: chordae in total (evenly spaced along the free edge)."),
+
+    /* --- [mesh]: lofting and region tags (issue 4). */
+    REAL("mesh", "element_size", LENGTH, "1 mm", NONNEGATIVE, "Target element edge length; 0: use the element counts."),
+    INT("mesh", "radial_elements", "0", "[0,inf)", "Elements from annulus to free edge; 0: from element_size."),
+    INT("mesh", "circumferential_elements", "0", "[0,inf)", "Elements around the annulus; 0: from element_size."),
+    REAL("mesh", "commissure_band", LENGTH, "3 mm", NONNEGATIVE, "Arc length on each side of a commissure tagged as commissure region."),
+    REAL("mesh", "coaptation_band", LENGTH, "3 mm", NONNEGATIVE, "Width of the band along the free edge tagged as coaptation region."),
+    REAL("mesh", "belly_fraction", NONE, "0.5", FRACTION, "Central fraction of each leaflet (radially and along the annulus) tagged as belly region."),
+    REAL("mesh", "curve_tolerance", LENGTH, "0.5 mm", POSITIVE, "Largest distance of a commissure point from its curve, and of an imported mesh's annulus nodes from the annulus curve."),
+    REAL("mesh", "min_scaled_jacobian", NONE, "0.2", "[0,1]", "finesse-loft refuses to write a mesh with a smaller element scaled Jacobian (inverted and degenerate cells always)."),
+    REALS("mesh", "atrium_direction", NONE, "", NULL, "Direction toward the atrium as x, y, z (LPS) for the normals; empty: inferred (away from the free edge; tc1: the boundary's right-hand normal)."),
+
+    /* --- [material]: leaflet constitutive law and shell (issue 5).  The paper gives
+     * ranges, not values: c0 10-250 kPa, c1 600-4000 kPa, c2 0.1-0.5 (Section 2.3.4).
+     * Defaults: c0 100 kPa, c1 2 MPa, c2 0.3, inside those ranges and the values of
+     * issue 5's Lee-Sacks balloon check.  k = k_over_c0 * c0 with k_over_c0 = 100
+     * gives a small-strain Poisson ratio (3k - 2c0)/(2(3k + c0)) = 0.495: nearly
+     * incompressible without making the thickness direction stiff enough to lock
+     * (the stability study of issue 5 sweeps 10-1e4).  Thickness 0.39 mm [paper,
+     * Section 2.1.1].  Density of soft tissue, about that of water. */
+    CHOICE("material", "model", "lee-sacks", "lee-sacks|lee-sacks-uncoupled|neo-hookean|svk", "Leaflet material: coupled or uncoupled isotropic Lee-Sacks, neo-Hookean, St. Venant-Kirchhoff."),
+    REAL("material", "c0", STRESS, "100 kPa", POSITIVE, "Lee-Sacks c0 (neo-Hookean-like term)."),
+    REAL("material", "c1", STRESS, "2 MPa", NONNEGATIVE, "Lee-Sacks c1 (exponential term)."),
+    REAL("material", "c2", NONE, "0.3", NONNEGATIVE, "Lee-Sacks c2 (exponent)."),
+    REAL("material", "k_over_c0", NONE, "100", POSITIVE, "Lee-Sacks bulk-like modulus k as a multiple of c0 (used when k is 0)."),
+    REAL("material", "k", STRESS, "0 kPa", NONNEGATIVE, "Lee-Sacks bulk-like modulus k; 0: k_over_c0 * c0."),
+    REAL("material", "youngs_modulus", STRESS, "1 MPa", POSITIVE, "Young's modulus E of the neo-Hookean and St. Venant-Kirchhoff models."),
+    REAL("material", "poisson_ratio", NONE, "0.49", "(-1,0.5)", "Poisson's ratio of the neo-Hookean and St. Venant-Kirchhoff models."),
+    REAL("material", "density", DENSITY, "1.0 g/cm^3", NONNEGATIVE, "Mass density (dynamic analysis)."),
+    REAL("material", "thickness", LENGTH, "0.39 mm", POSITIVE, "Leaflet thickness (paper, Section 2.1.1)."),
+    INT("material", "thickness_points", "2", "[1,10]", "Gauss points through the shell thickness."),
+    CHOICE("material", "shell_nodes", "mid-surface", "mid-surface|atrial|ventricular", "Shell surface the mesh nodes lie on (FEBio puts them on one face); pressure acts on that surface."),
+
+    /* --- [loads]: pressure, annulus, chordae substitutes (issue 5).  13.3 kPa =
+     * 100 mmHg over 0.05 s [paper, Sections 2.1.1 and 2.2].  The paper finds a CEF
+     * of about 6 N best (Section 3.1.3); the default is off because a force would
+     * otherwise act in every case, also the chordae-driven truth runs. */
+    REAL("loads", "pressure", STRESS, "13.3 kPa", NULL, "Transvalvular pressure on the pressure face (follower load)."),
+    REAL("loads", "ramp_time", TIME, "50 ms", POSITIVE, "Time over which pressure, CEF and annulus motion are ramped linearly from zero."),
+    CHOICE("loads", "pressure_face", "ventricular", "ventricular|atrial", "Leaflet face the pressure acts on."),
+    REAL("loads", "cef_force", FORCE, "0 N", NONNEGATIVE, "Total chordae-emulating force on the free-edge nodes, normal to the annulus plane toward the ventricle; 0: off (paper: about 6 N)."),
+    BOOL("loads", "annulus_motion", "no", "Prescribe the annular displacement from finesse-annulus; off: annulus pinned."),
+    BOOL("loads", "prescribed_free_edge", "no", "Prescribe the free-edge motion (the paper's other chordae substitute)."),
+
+    /* --- [chordae]: tension-only springs to papillary points: 2000 mN reached
+     * between stretches 1.01 and 1.03 [paper, Section 2.1.1, after Ross 2020]. */
+    BOOL("chordae", "enabled", "no", "Model chordae as tension-only springs from free-edge nodes to papillary points."),
+    REAL("chordae", "force", FORCE, "2000 mN", POSITIVE, "Force of one chord at stretch_taut."),
+    REAL("chordae", "stretch_slack", NONE, "1.01", "[1,inf)", "Stretch below which a chord carries no force."),
+    REAL("chordae", "stretch_taut", NONE, "1.03", "(1,inf)", "Stretch at which a chord carries force; beyond it the force grows linearly."),
+    TEXT("chordae", "papillary_points", "papillary.mrk.json", "Papillary muscle tips (Slicer markups point list)."),
+
+    /* --- [solver]: Newton and time stepping (issue 5).  Dynamic, steps of at most
+     * 1e-4 s and at least 1e-8 s [paper, Section 2.1.1].  FEBio's defaults are dtol
+     * 0.001, etol 0.01, rtol 0 (off), lstol 0.9, opt_iter 10, max_retries 5
+     * [FEBio]; with a consistent tangent Newton converges quadratically, so ours are
+     * a factor 10 tighter at the cost of about one iteration, and the residual is
+     * checked too (strain targets of issue 7 need |dE1| <= 0.002). */
+    CHOICE("solver", "analysis", "dynamic", "static|dynamic", "Static (load stepping) or implicit dynamic analysis."),
+    REAL("solver", "end_time", TIME, "50 ms", POSITIVE, "End of the forward simulation."),
+    REAL("solver", "dt_initial", TIME, "1e-4 s", POSITIVE, "First time step."),
+    REAL("solver", "dt_max", TIME, "1e-4 s", POSITIVE, "Largest time step (paper: 1e-4 s)."),
+    REAL("solver", "dt_min", TIME, "1e-8 s", POSITIVE, "Smallest time step; a step that fails at it ends the run (paper: 1e-8 s)."),
+    INT("solver", "max_iterations", "25", "[1,inf)", "Newton iterations per step before the step is cut."),
+    INT("solver", "target_iterations", "10", "[1,inf)", "Iterations per step above which the next step shrinks and below which it grows (FEBio opt_iter)."),
+    INT("solver", "max_retries", "8", "[0,inf)", "Consecutive step cuts before giving up."),
+    INT("solver", "max_steps", "100000", "[1,inf)", "Largest number of steps (a bound on run time)."),
+    REAL("solver", "displacement_tolerance", NONE, "1e-4", POSITIVE, "Relative displacement-increment norm for convergence (FEBio dtol 1e-3)."),
+    REAL("solver", "residual_tolerance", NONE, "1e-6", NONNEGATIVE, "Residual norm relative to the step's first one; 0: not checked (FEBio rtol 0)."),
+    REAL("solver", "energy_tolerance", NONE, "1e-3", NONNEGATIVE, "Relative energy norm for convergence (FEBio etol 1e-2)."),
+    BOOL("solver", "line_search", "yes", "Backtracking line search on the Newton update (also rejects inverted elements)."),
+    REAL("solver", "line_search_tolerance", NONE, "0.9", "(0,1]", "Line search acceptance ratio (FEBio lstol 0.9)."),
+    CHOICE("solver", "linear_solver", "auto", "auto|cholmod|umfpack", "Sparse direct solver; auto: CHOLMOD for symmetric tangents, UMFPACK otherwise."),
+    INT("solver", "threads", "0", "[0,inf)", "OpenMP threads for assembly; 0: OMP_NUM_THREADS or all cores."),
+    CHOICE("solver", "integrator", "generalized-alpha", "newmark|generalized-alpha", "Implicit time integrator of the dynamic analysis."),
+    REAL("solver", "rho_inf", NONE, "0.5", FRACTION, "Spectral radius at infinite frequency of generalized-alpha (1: no numerical damping)."),
+    REAL("solver", "rayleigh_alpha", RATE, "0 1/s", NONNEGATIVE, "Mass-proportional Rayleigh damping."),
+    REAL("solver", "rayleigh_beta", TIME, "0 s", NONNEGATIVE, "Stiffness-proportional Rayleigh damping."),
+    CHOICE("solver", "path_following", "none", "none|arc-length", "Path following past limit points (static analysis)."),
+    REAL("solver", "time_limit", TIME, "0 s", NONNEGATIVE, "Wall-clock limit of a run; 0: none."),
+    REAL("solver", "static_initial_step", NONE, "0.1", "(0,1]", "First load step of a static analysis, as a fraction of the full load."),
+    REAL("solver", "static_min_step", NONE, "1e-6", "(0,1]", "Smallest load step of a static analysis; a step that fails at it ends the run."),
+    REAL("solver", "static_max_step", NONE, "0.25", "(0,1]", "Largest load step of a static analysis."),
+    REAL("solver", "max_increment", LENGTH, "0 mm", NONNEGATIVE, "Largest nodal displacement change of one Newton update (scaled down beyond); 0: no cap."),
+
+    /* --- [contact]: leaflet-leaflet contact (issue 6). */
+    BOOL("contact", "enabled", "no", "Frictionless contact between leaflets and of a leaflet with itself."),
+    REAL("contact", "penalty_scale", NONE, "1", POSITIVE, "Factor on the automatic contact penalty (from stiffness, thickness and element size)."),
+    REAL("contact", "search_radius", LENGTH, "1 mm", POSITIVE, "Largest distance at which a contact pair is sought."),
+    BOOL("contact", "augmented", "no", "Augmented-Lagrangian passes after the penalty solution."),
+    REAL("contact", "al_tolerance", NONE, "0.1", "(0,1]", "Relative change of the contact multipliers that ends the augmentations."),
+    INT("contact", "max_augmentations", "10", "[0,inf)", "Most augmented-Lagrangian passes."),
+
+    /* --- [enforce]: shape enforcement (issue 7, paper Section 2.1.2).  The paper
+     * samples the penalty over [0-5] kPa as printed (FEBio's sliding-elastic penalty is a
+     * traction per gap, so we read it as kPa/mm) and the AL tolerance over 1e-3 - 1e-1,
+     * and leaves the commissures out.  FEBio's default search radius (1 mm) is too small
+     * for FINESSE distances, hence 5 mm. */
+    REAL("enforce", "penalty", STIFFNESS, "0 kPa/mm", NONNEGATIVE, "Penalty eps of the enforcement traction t = eps g; 0: automatic value times penalty_scale."),
+    REAL("enforce", "penalty_scale", NONE, "1", POSITIVE, "Factor on the automatic penalty (about E/h per facet)."),
+    BOOL("enforce", "ramp", "yes", "Ramp the penalty in from zero over the enforcement step."),
+    REAL("enforce", "duration", TIME, "50 ms", POSITIVE, "(Pseudo-)time of the enforcement step."),
+    REAL("enforce", "search_radius", LENGTH, "5 mm", POSITIVE, "Largest gap along the FE normal at which the target is sought."),
+    BOOL("enforce", "tension", "yes", "Attractive and repulsive traction (the paper's tension flag); off: repulsive only."),
+    BOOL("enforce", "augmented", "yes", "Augmented-Lagrangian passes after the penalty solution."),
+    REAL("enforce", "al_tolerance", NONE, "0.01", "(0,1]", "Relative change of the multiplier norm that ends the augmentations (paper: 1e-3 to 1e-1)."),
+    INT("enforce", "max_augmentations", "20", "[0,inf)", "Most augmented-Lagrangian passes."),
+    WORDS("enforce", "omit_regions", "commissure", "commissure|coaptation|belly", "Regions (comma-separated tags) that get no enforcement traction; empty: none."),
+
+    /* --- [metrics]: BLDM and strain statistics (paper Section 2.3.4, Appendix A). */
+    REAL("metrics", "within_tolerance", NONE, "0.03", POSITIVE, "Strain error counted as within tolerance (paper: +-0.03)."),
+
+    /* --- [render]: figures (issue 8). */
+    INT("render", "width", "1600", "[1,16384]", "Figure width in pixels."),
+    INT("render", "height", "1200", "[1,16384]", "Figure height in pixels."),
+    WORDS("render", "views", "atrial", "atrial|ventricular|side|all", "Views to draw (comma-separated)."),
+    TEXT("render", "field", "first_principal_strain", "Point or cell array to color by."),
+    CHOICE("render", "colormap", "viridis", "viridis|cividis|coolwarm", "Colormap: perceptually uniform (viridis, cividis) or diverging (coolwarm) for signed errors."),
+    REALS("render", "range", NONE, "", NULL, "Color range as min, max; empty: automatic."),
+    BOOL("render", "edges", "no", "Draw element edges."),
+
+    {NULL, NULL, FIN_KEY_REAL, FIN_DIM_NONE, NULL, NULL, NULL, NULL},
+};
