@@ -91,6 +91,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("mesh", "coaptation_band", LENGTH, "3 mm", NONNEGATIVE, "Width of the band along the free edge tagged as coaptation region."),
     REAL("mesh", "belly_fraction", NONE, "0.5", FRACTION, "Central fraction of each leaflet (radially and along the annulus) tagged as belly region."),
     REAL("mesh", "curve_tolerance", LENGTH, "0.5 mm", POSITIVE, "Largest distance of a commissure point from its curve, and of an imported mesh's annulus nodes from the annulus curve."),
+    INT("mesh", "smoothing_iterations", "0", "[0,10000]", "Whole-valve loft: passes of Laplacian smoothing that slide nodes on the lofted surface (kept only if the worst element improves); 0: none."),
     REAL("mesh", "min_scaled_jacobian", NONE, "0.2", "[0,1]", "finesse-loft refuses to write a mesh with a smaller element scaled Jacobian (inverted and degenerate cells always)."),
     REALS("mesh", "atrium_direction", NONE, "", NULL, "Direction toward the atrium as x, y, z (LPS) for the normals; empty: inferred (away from the free edge; tc1: the boundary's right-hand normal)."),
 
@@ -202,6 +203,21 @@ const fin_config_key fin_config_schema[] = {
     CHOICE("render", "colormap", "viridis", "viridis|cividis|coolwarm", "Colormap: perceptually uniform (viridis, cividis) or diverging (coolwarm) for signed errors."),
     REALS("render", "range", NONE, "", NULL, "Color range as min, max; empty: automatic."),
     BOOL("render", "edges", "no", "Draw element edges."),
+
+    /* --- [pipeline]: the per-case chain (issue 9, pipeline/case.mk).  A synthetic
+     * case's truth is a forward run with the case's own settings; the FINESSE run
+     * starts from a deliberately different forward run, as in issue 7: 0.7x the
+     * pressure, and a CEF of 6 N [paper, Section 3.1.3] instead of chordae. */
+    REAL("pipeline", "finesse_pressure_factor", NONE, "0.7", NONNEGATIVE, "FINESSE forward run: pressure as a multiple of the case's [loads] pressure (synthetic cases; 1: the true pressure)."),
+    CHOICE("pipeline", "finesse_chordae", "cef", "cef|prescribed-free-edge|chordae", "FINESSE forward run of a case with chordae: replace them by a CEF or a prescribed free edge, or keep them."),
+    REAL("pipeline", "finesse_cef_force", FORCE, "6 N", NONNEGATIVE, "CEF of the FINESSE forward run when finesse_chordae is cef (paper: about 6 N)."),
+    TEXT("pipeline", "finesse_set", "", "Further overrides of the FINESSE forward run, 'section.key=value; ...'."),
+    TEXT("pipeline", "truth_set", "", "Overrides of a synthetic case's truth forward run, 'section.key=value; ...'."),
+    REAL("pipeline", "target_noise", LENGTH, "0 mm", NONNEGATIVE, "Synthetic target: Gaussian noise along the normals (standard deviation)."),
+    INT("pipeline", "target_seed", "1", "[0,inf)", "Synthetic target: noise seed."),
+    BOOL("pipeline", "target_remesh", "yes", "Synthetic target: remeshed so that no FE node lies on it (no inverse crime)."),
+    INT("pipeline", "study_samples", "8", "[1,10000]", "Studies (make study-*): uniform samples per swept parameter."),
+    INT("pipeline", "study_seed", "1", "[0,inf)", "Studies: seed of the uniform samples."),
 
     {NULL, NULL, FIN_KEY_REAL, FIN_DIM_NONE, NULL, NULL, NULL, NULL},
 };

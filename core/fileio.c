@@ -21,6 +21,9 @@ static int atomic_make_temp(const char *path, fin_atomic_file *file)
     file->final_path = fin_strdup(path);
     file->temp_path = fin_malloc(length + 16);
     if (!file->final_path || !file->temp_path) {
+        /* the temporary name was never made: abort must not unlink it */
+        fin_free(file->temp_path);
+        file->temp_path = NULL;
         fin_atomic_abort(file);
         return fin_error(FIN_ERR_MEMORY, "%s: out of memory", path);
     }

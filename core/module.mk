@@ -1,2 +1,2 @@
 # core/: the shared library (libcore.a) and finesse-convert.
-core_STAGES := settings
+core_STAGES := settings convert

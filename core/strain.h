@@ -35,6 +35,16 @@ int fin_strain_at(int n, const double *reference, const double *current, double 
  * points of quads; triangles repeat their constant value), and point arrays
  * "E1", "E2" (nodal averages).  Inverted or degenerate cells are an error
  * naming the cell.
+ * Also written (additions): cell arrays "E2_direction" (3 comps), "E2_gauss"
+ * (4 values); point arrays "area_ratio", "E1_direction", "E2_direction"
+ * (3 comps, in the node's tangent plane; each cell tensor is carried into
+ * that plane by the smallest rotation from the cell normal to the node
+ * normal before averaging).  Gauss point order: (xi, eta) =
+ * (-g,-g), (g,-g), (g,g), (-g,g), g = 1/sqrt(3).  Nodes in no cell get 0.
+ * Degenerate: a reference cell with |G1 x G2| <= 1e-12 |G1| |G2| or a current
+ * one collapsed the same way (FIN_ERR_NUMERIC); inverted: a quad whose
+ * corner normal turns against its centre normal (bow-tie or fold, reference
+ * or current).  A cell turned over as a whole (a rigid half turn) is fine.
  */
 int fin_strain_mesh(fin_mesh *mesh, const double *current);
 

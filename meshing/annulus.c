@@ -1,0 +1,304 @@
+/* annulus.c: finesse-annulus, the prescribed annular displacement of a mesh.
+ *
+ *     finesse-annulus --mesh MESH -o ANNULUS_DISP.vtkhdf [-c CASE.ini] [--set S.K=V]...
+ *                     [--diastolic F] [--systolic F] [--commissures F] [--systolic-commissures F]
+ *                     [-v] [-q] [-h]
+ *
+ * For every node with point array "annulus" = 1 (finesse-loft's tag): project
+ * it onto the mid-diastolic annulus curve, take its arc-length position
+ * relative to the commissures (piecewise between consecutive ones) and map it
+ * to the same relative position on the mid-systolic curve (annulus_map.h).
+ * Output: the mesh with point array "annulus_displacement" (3 components, mm;
+ * zero off the annulus).  Reports both perimeters, the annular heights, the
+ * largest and median displacement and how far the nodes sat off the diastolic
+ * curve, on stdout and in metadata "annulus".
+ *
+ * Files default, when a case config is given (-c), to its [case] annulus,
+ * systolic_annulus, commissures and systolic_commissures.  Without systolic commissures, the
+ * commissures are taken as the systolic control points with the numbers of
+ * the diastolic control points they coincide with (within [mesh]
+ * curve_tolerance), as for curves whose control points are the same
+ * material points at both frames.
+ *
+ * Exit status: 0 done, 1 failure, 2 usage.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "annulus_map.h"
+#include "config.h"
+#include "inputs.h"
+#include "lofting.h"
+#include "log.h"
+#include "mesh.h"
+#include "surface_io.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PROGRAM "finesse-annulus"
+enum { MAX_SETS = 64 };
+
+typedef struct annulus_ctrl {
+    const char *mesh, *output, *config;
+    const char *diastolic, *systolic, *commissures, *systolic_commissures;
+    int n_sets;
+    const char *sets[MAX_SETS];
+    int verbosity, help;
+} annulus_ctrl;
+
+static void usage(FILE *stream)
+{
+    fprintf(stream,
+            "usage: " PROGRAM " --mesh MESH -o ANNULUS_DISP.vtkhdf [-c CASE.ini] [--set S.K=V]...\n"
+            "                       [--diastolic F] [--systolic F] [--commissures F]\n"
+            "                       [--systolic-commissures F] [-v] [-q] [-h]\n"
+            "\n"
+            "Annular displacement of the mesh's annulus nodes from the mid-diastolic to the\n"
+            "mid-systolic annulus curve, by relative arc length between the commissures.\n"
+            "  --mesh MESH          tagged mesh (finesse-loft output; point array \"annulus\")\n"
+            "  -o FILE              output: the mesh with point array \"annulus_displacement\" (mm)\n"
+            "  -c CASE.ini          case settings ([case] file names, [mesh] curve_tolerance)\n"
+            "  --set S.K=V          override a setting (repeatable)\n"
+            "  --diastolic F        mid-diastolic annulus (ClosedCurve)   default [case] annulus\n"
+            "  --systolic F         mid-systolic annulus (ClosedCurve)    default [case] systolic_annulus\n"
+            "  --commissures F      commissures on the diastolic annulus  default [case] commissures\n"
+            "  --systolic-commissures F  on the systolic annulus          default [case] systolic_commissures,\n"
+            "                       else the same control point numbers as on the diastolic curve\n"
+            "  -v, --verbose        more detail    -q, --quiet  errors only    -h, --help  this text\n"
+            "Exit status: 0 done, 1 failure, 2 usage.\n");
+}
+
+static int parse(int argc, char **argv, annulus_ctrl *c)
+{
+    int errors = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        const char **slot = !strcmp(a, "--mesh")                   ? &c->mesh
+                            : !strcmp(a, "-o")                     ? &c->output
+                            : !strcmp(a, "-c")                     ? &c->config
+                            : !strcmp(a, "--diastolic")            ? &c->diastolic
+                            : !strcmp(a, "--systolic")             ? &c->systolic
+                            : !strcmp(a, "--commissures")          ? &c->commissures
+                            : !strcmp(a, "--systolic-commissures") ? &c->systolic_commissures
+                                                                   : NULL;
+        if ((slot || !strcmp(a, "--set")) && i + 1 >= argc) {
+            fin_error(FIN_ERR_USAGE, "%s needs a value", a);
+            errors++;
+        } else if (slot)
+            *slot = argv[++i];
+        else if (!strcmp(a, "--set")) {
+            if (c->n_sets >= MAX_SETS) {
+                fin_error(FIN_ERR_USAGE, "too many --set options");
+                errors++;
+                i++;
+            } else
+                c->sets[c->n_sets++] = argv[++i];
+        } else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
+            c->help = 1;
+        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
+            c->verbosity = FIN_VERBOSE;
+        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
+            c->verbosity = FIN_QUIET;
+        else {
+            fin_error(FIN_ERR_USAGE, "unknown argument '%s' (see --help)", a);
+            errors++;
+        }
+    }
+    if (!c->help && (!c->mesh || !c->output)) {
+        fin_error(FIN_ERR_USAGE, "--mesh and -o are required");
+        errors++;
+    }
+    return errors ? FIN_ERR_USAGE : FIN_OK;
+}
+
+/* A file from the option, else from the config key; NULL if neither. */
+static int pick(const char *option, const fin_config *cfg, int from_case, const char *key, char **path)
+{
+    *path = NULL;
+    if (option) {
+        *path = fin_strdup(option);
+        return *path ? FIN_OK : fin_error(FIN_ERR_MEMORY, "out of memory");
+    }
+    return from_case ? fin_config_file(cfg, "case", key, path) : FIN_OK;
+}
+
+static int compare_double(const void *x, const void *y)
+{
+    double a = *(const double *)x, b = *(const double *)y;
+    return a < b ? -1 : a > b;
+}
+
+static int run(const annulus_ctrl *ctrl)
+{
+    int status = FIN_OK;
+    double start = fin_wall_seconds();
+    fin_config *cfg = NULL;
+    char *pd = NULL, *ps = NULL, *pc = NULL, *pcs = NULL;
+    fin_curve *dia = NULL, *sys = NULL;
+    fin_point_pool pool = {0}, pool_s = {0};
+    fin_file_list list = {0}, list_s = {0};
+    double *sd = NULL, *ss = NULL, *unused = NULL, *mags = NULL;
+    const char **ld = NULL, **lunused = NULL, **ls = NULL;
+    size_t nd = 0, nu = 0, ns = 0;
+    fin_mesh *mesh = NULL;
+    FIN_TRY(fin_config_load(ctrl->config, ctrl->n_sets, ctrl->sets, &cfg));
+    double tolerance = fin_config_real(cfg, "mesh", "curve_tolerance");
+    FIN_TRY(pick(ctrl->diastolic, cfg, ctrl->config != NULL, "annulus", &pd));
+    FIN_TRY(pick(ctrl->systolic, cfg, ctrl->config != NULL, "systolic_annulus", &ps));
+    FIN_TRY(pick(ctrl->commissures, cfg, ctrl->config != NULL, "commissures", &pc));
+    FIN_TRY(pick(ctrl->systolic_commissures, cfg, ctrl->config != NULL, "systolic_commissures", &pcs));
+    if (!pd || !ps)
+        FIN_TRY(fin_error(FIN_ERR_USAGE, "need the diastolic and systolic annulus curves (--diastolic, "
+                                         "--systolic or [case] annulus, systolic_annulus)"));
+    FIN_TRY(fin_curve_read(pd, 1, "diastolic annulus", &dia, NULL));
+    FIN_TRY(fin_curve_read(ps, 1, "systolic annulus", &sys, NULL));
+    FIN_TRY(fin_curves_check_direction(dia, sys, ps));
+    if (pc) {
+        FIN_TRY(fin_file_list_add(&list, pc));
+        FIN_TRY(fin_point_pool_read(&list, &pool));
+        FIN_TRY(fin_point_pool_assign(&pool, dia, NULL, tolerance, &sd, &ld, &nd, &unused, &lunused, &nu));
+    }
+    ss = fin_malloc((nd ? nd : 1) * sizeof *ss);
+    if (!ss)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+    if (nd && pcs) {
+        double *u2 = NULL;
+        const char **l2 = NULL;
+        size_t n2 = 0;
+        fin_free(ss);
+        ss = NULL;
+        FIN_TRY(fin_file_list_add(&list_s, pcs));
+        FIN_TRY(fin_point_pool_read(&list_s, &pool_s));
+        status = fin_point_pool_assign(&pool_s, sys, NULL, tolerance, &ss, &ls, &ns, &u2, &l2, &n2);
+        fin_free(u2);
+        fin_free(l2);
+        FIN_TRY(status);
+        if (ns != nd)
+            FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: %zu commissures, but %zu on the diastolic annulus", pcs, ns, nd));
+        /* match by label when both have them, else by order along the curves */
+        FIN_TRY(fin_commissures_order(dia, sd, ld, sys, ss, ls, nd, NULL));
+    } else if (nd) {
+        for (size_t j = 0; j < nd; j++) {
+            const double *p = pool.points + 3 * j;
+            size_t best = 0;
+            double bd = HUGE_VAL;
+            for (size_t i = 0; i < fin_curve_control_count(dia); i++) {
+                const double *q = fin_curve_control_point(dia, i);
+                double d = sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                                (p[2] - q[2]) * (p[2] - q[2]));
+                if (d < bd) {
+                    bd = d;
+                    best = i;
+                }
+            }
+            if (bd > tolerance)
+                FIN_TRY(fin_error(FIN_ERR_INPUT,
+                                  "%s: commissure %zu is %.3f mm from every diastolic control point; give "
+                                  "the systolic commissures (--systolic-commissures)", pc, j + 1, bd));
+            if (fin_curve_control_count(sys) != fin_curve_control_count(dia))
+                FIN_TRY(fin_error(FIN_ERR_INPUT,
+                                  "%s has %zu control points and %s %zu: give the systolic commissures "
+                                  "(--systolic-commissures)", pd, fin_curve_control_count(dia), ps,
+                                  fin_curve_control_count(sys)));
+            ss[j] = fin_curve_control_arclength(sys, best);
+            fin_verbose("commissure %zu: diastolic control point %zu", j + 1, best + 1);
+        }
+        FIN_TRY(fin_commissures_order(dia, sd, NULL, sys, ss, NULL, nd, NULL));
+    }
+    fin_annulus_pair pair = {dia, sys, sd, ss, nd};
+    FIN_TRY(fin_annulus_pair_check(&pair, ps));
+    FIN_TRY(fin_mesh_read(ctrl->mesh, &mesh));
+    const fin_array *tag = fin_mesh_point_array(mesh, "annulus");
+    if (!tag || tag->type != FIN_ARRAY_INT)
+        FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: no int point array \"annulus\" (tag the mesh with finesse-loft)",
+                          ctrl->mesh));
+    fin_array *u = NULL;
+    FIN_TRY(fin_mesh_add_point_array(mesh, "annulus_displacement", FIN_ARRAY_REAL, 3, &u));
+    mags = fin_malloc((mesh->n_points ? mesh->n_points : 1) * sizeof *mags);
+    if (!mags)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+    size_t n_ann = 0;
+    double max_off = 0, max_u = 0;
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        if (!tag->ints[i])
+            continue;
+        double off = 0;
+        fin_annulus_map_point(&pair, mesh->points + 3 * i, u->reals + 3 * i, &off);
+        double m = sqrt(u->reals[3 * i] * u->reals[3 * i] + u->reals[3 * i + 1] * u->reals[3 * i + 1] +
+                        u->reals[3 * i + 2] * u->reals[3 * i + 2]);
+        if (!isfinite(m))
+            FIN_TRY(fin_error(FIN_ERR_NUMERIC, "%s: node %zu: displacement is not finite", ctrl->mesh, i));
+        mags[n_ann++] = m;
+        if (off > max_off)
+            max_off = off;
+        if (m > max_u)
+            max_u = m;
+    }
+    if (n_ann == 0)
+        FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: no node is tagged annulus", ctrl->mesh));
+    if (max_off > tolerance)
+        fin_warning("annulus nodes lie up to %.3f mm off the diastolic curve (tolerance %.3f mm)", max_off,
+                    tolerance);
+    qsort(mags, n_ann, sizeof *mags, compare_double);
+    double median = n_ann % 2 ? mags[n_ann / 2] : 0.5 * (mags[n_ann / 2 - 1] + mags[n_ann / 2]);
+    double Ld = fin_curve_length(dia), Ls = fin_curve_length(sys);
+    double hd = fin_curve_height(dia), hs = fin_curve_height(sys);
+    fin_info("perimeter: diastolic %.3f mm, systolic %.3f mm (%+.2f %%)", Ld, Ls, 100 * (Ls / Ld - 1));
+    fin_info("annular height: diastolic %.3f mm, systolic %.3f mm", hd, hs);
+    fin_info("displacement of %zu annulus nodes: min %.3f, median %.3f, max %.3f mm (nodes up to %.3f mm "
+             "off the diastolic curve)", n_ann, mags[0], median, max_u, max_off);
+    json_t *info = json_pack("{s:s, s:s, s:s, s:I, s:f, s:f, s:f, s:f, s:I, s:f, s:f, s:f, s:f, s:f}",
+                             "program", PROGRAM, "diastolic", pd, "systolic", ps, "commissures",
+                             (json_int_t)nd, "perimeter_diastolic_mm", Ld, "perimeter_systolic_mm", Ls,
+                             "height_diastolic_mm", hd, "height_systolic_mm", hs, "annulus_nodes",
+                             (json_int_t)n_ann, "min_displacement_mm", mags[0],
+                             "median_displacement_mm", median, "max_displacement_mm", max_u,
+                             "max_off_curve_mm", max_off, "wall_time_s", fin_wall_seconds() - start);
+    if (!info)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory for metadata"));
+    FIN_TRY(fin_mesh_set_metadata(mesh, "annulus", info));
+    FIN_TRY(fin_mesh_write(mesh, ctrl->output, FIN_SPACE_LPS));
+    fin_info("wrote %s", ctrl->output);
+cleanup:
+    fin_free(pd);
+    fin_free(ps);
+    fin_free(pc);
+    fin_free(pcs);
+    fin_curve_destroy(&dia);
+    fin_curve_destroy(&sys);
+    fin_point_pool_clear(&pool);
+    fin_point_pool_clear(&pool_s);
+    fin_file_list_clear(&list);
+    fin_file_list_clear(&list_s);
+    fin_free(sd);
+    fin_free(ss);
+    fin_free(unused);
+    fin_free(ld);
+    fin_free(lunused);
+    fin_free(ls);
+    fin_free(mags);
+    fin_mesh_destroy(&mesh);
+    fin_config_destroy(&cfg);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    annulus_ctrl ctrl;
+    memset(&ctrl, 0, sizeof ctrl);
+    fin_log_init(PROGRAM);
+    if (parse(argc, argv, &ctrl) != FIN_OK) {
+        usage(stderr);
+        return 2;
+    }
+    if (ctrl.help) {
+        usage(stdout);
+        return 0;
+    }
+    fin_log_set_verbosity(ctrl.verbosity);
+    int status = run(&ctrl);
+    return status == FIN_OK ? 0 : status == FIN_ERR_USAGE ? 2 : 1;
+}

@@ -1,0 +1,249 @@
+/* synthetic.c: geometry of the synthetic test cases (see synthetic.h).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "synthetic.h"
+
+#include "curve.h"
+#include "log.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+int fin_synth_params_default(int test_case, fin_synth_params *p)
+{
+    memset(p, 0, sizeof *p);
+    p->test_case = test_case;
+    switch (test_case) {
+    case 1:
+        p->curve_points = 32;
+        p->radius = 10.0;
+        break;
+    case 2:
+        p->curve_points = 13;
+        p->orifice_radius = 12.0;
+        p->half_span = 50.0 * M_PI / 180.0;
+        p->leaflet_height = 14.0;
+        p->tilt = 30.0 * M_PI / 180.0;
+        p->papillary_depth = 24.0;
+        p->papillary_radius = 6.0;
+        p->chordae = 5;
+        break;
+    case 3:
+        p->curve_points = 40;
+        p->cc_diameter = 34.0;
+        p->sl_diameter = 26.0;
+        p->anterior_depth = 6.0;
+        p->saddle_ratio = 0.15;
+        p->anterior_height = 22.0;
+        p->posterior_height = 13.0;
+        p->commissure_height = 4.0;
+        p->tilt = 15.0 * M_PI / 180.0;
+        p->papillary_depth = 22.0;
+        p->papillary_radius = 9.5;
+        p->papillary_offset = 2.0;
+        p->chordae = 24;
+        break;
+    default:
+        return fin_error(FIN_ERR_USAGE, "unknown test case %d (1, 2 or 3)", test_case);
+    }
+    return FIN_OK;
+}
+
+static int curve_alloc(fin_synth_curve *c, const char *name, int closed, size_t n)
+{
+    snprintf(c->name, sizeof c->name, "%s", name);
+    c->closed = closed;
+    c->n = n;
+    c->points = fin_calloc(3 * n, sizeof *c->points);
+    return c->points ? FIN_OK : fin_error(FIN_ERR_MEMORY, "out of memory for a curve");
+}
+
+void fin_synth_destroy(fin_synth_case **synth)
+{
+    if (!synth || !*synth)
+        return;
+    fin_synth_case *s = *synth;
+    for (int i = 0; i < 2; i++) {
+        fin_free(s->annulus[i].points);
+        fin_free(s->free_edge[i].points);
+    }
+    fin_free(s->insertions);
+    fin_free(s->chord_tip);
+    fin_free(s->rest_length);
+    fin_free(s);
+    *synth = NULL;
+}
+
+static double dist3(const double *a, const double *b)
+{
+    return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* TC3 annulus point at phi. */
+static void tc3_annulus(const fin_synth_params *p, double phi, double x[3])
+{
+    double c = cos(phi);
+    double depth = c >= 0 ? p->anterior_depth : p->sl_diameter - p->anterior_depth;
+    x[0] = 0.5 * p->cc_diameter * sin(phi);
+    x[1] = -depth * c;
+    x[2] = 0.5 * p->saddle_ratio * p->cc_diameter * cos(2 * phi);
+}
+
+/* Chordae: n insertion points evenly spaced by arc length on each free-edge curve,
+ * each to the nearest tip. */
+static int add_chordae(fin_synth_case *s, size_t per_curve_or_total, int per_curve)
+{
+    size_t total = per_curve ? per_curve_or_total * s->n_pairs : per_curve_or_total;
+    s->n_chordae = total;
+    s->insertions = fin_malloc(3 * total * sizeof *s->insertions);
+    s->chord_tip = fin_malloc(total * sizeof *s->chord_tip);
+    s->rest_length = fin_malloc(total * sizeof *s->rest_length);
+    if (!s->insertions || !s->chord_tip || !s->rest_length)
+        return fin_error(FIN_ERR_MEMORY, "out of memory for chordae");
+    size_t k = 0;
+    for (size_t l = 0; l < s->n_pairs; l++) {
+        fin_curve *curve = NULL;
+        FIN_CALL(fin_curve_create(s->free_edge[l].points, s->free_edge[l].n, s->free_edge[l].closed,
+                                  "synthetic free edge", &curve));
+        double L = fin_curve_length(curve);
+        size_t n = per_curve ? per_curve_or_total : total;
+        for (size_t i = 0; i < n; i++, k++) {
+            /* open curves: interior points (i + 1/2)/n; closed: offset half a step from
+             * the first commissure so no chord sits exactly on a commissure */
+            double sfrac = ((double)i + 0.5) / (double)n;
+            fin_curve_point_at(curve, sfrac * L, s->insertions + 3 * k, NULL);
+            int best = 0;
+            double bd = HUGE_VAL;
+            for (size_t t = 0; t < s->n_tips; t++) {
+                double d = dist3(s->insertions + 3 * k, s->tips + 3 * t);
+                if (d < bd) {
+                    bd = d;
+                    best = (int)t;
+                }
+            }
+            s->chord_tip[k] = best;
+            s->rest_length[k] = bd;
+        }
+        fin_curve_destroy(&curve);
+    }
+    return FIN_OK;
+}
+
+int fin_synth_build(const fin_synth_params *p, fin_synth_case **out)
+{
+    int status = FIN_OK;
+    *out = NULL;
+    fin_synth_case *s = fin_calloc(1, sizeof *s);
+    if (!s)
+        return fin_error(FIN_ERR_MEMORY, "out of memory for a synthetic case");
+    s->test_case = p->test_case;
+    s->atrium[2] = 1;
+    size_t n = (size_t)(p->curve_points > 3 ? p->curve_points : 3);
+    if (p->test_case == 1) {
+        if (!(p->radius > 0))
+            FIN_TRY(fin_error(FIN_ERR_INPUT, "TC1: radius must be positive"));
+        s->n_pairs = 1;
+        FIN_TRY(curve_alloc(&s->annulus[0], "boundary", 1, n));
+        for (size_t i = 0; i < n; i++) {
+            double phi = 2 * M_PI * (double)i / (double)n;
+            s->annulus[0].points[3 * i] = p->radius * cos(phi);
+            s->annulus[0].points[3 * i + 1] = p->radius * sin(phi);
+        }
+    } else if (p->test_case == 2) {
+        if (!(p->orifice_radius > 0 && p->leaflet_height > 0 && p->half_span > 0 &&
+              p->half_span < 0.5 * M_PI))
+            FIN_TRY(fin_error(FIN_ERR_INPUT, "TC2: radius, height must be positive and the half span "
+                                             "in (0, 90) deg"));
+        s->n_pairs = 2;
+        s->n_tips = 2;
+        for (int l = 0; l < 2; l++) {
+            char name[32];
+            snprintf(name, sizeof name, "annulus_%d", l + 1);
+            FIN_TRY(curve_alloc(&s->annulus[l], name, 0, n));
+            snprintf(name, sizeof name, "free_edge_%d", l + 1);
+            FIN_TRY(curve_alloc(&s->free_edge[l], name, 0, n));
+            /* leaflet 1 centred on -y, leaflet 2 on +y; both arcs run counter-clockwise
+             * seen from +z */
+            double centre = l == 0 ? -0.5 * M_PI : 0.5 * M_PI;
+            for (size_t i = 0; i < n; i++) {
+                double psi = centre - p->half_span + 2 * p->half_span * (double)i / (double)(n - 1);
+                double ex = cos(psi), ey = sin(psi);
+                double *a = s->annulus[l].points + 3 * i, *f = s->free_edge[l].points + 3 * i;
+                a[0] = p->orifice_radius * ex;
+                a[1] = p->orifice_radius * ey;
+                a[2] = 0;
+                f[0] = a[0] - p->leaflet_height * sin(p->tilt) * ex;
+                f[1] = a[1] - p->leaflet_height * sin(p->tilt) * ey;
+                f[2] = -p->leaflet_height * cos(p->tilt);
+            }
+            s->tips[3 * l] = 0;
+            s->tips[3 * l + 1] = (l == 0 ? -1 : 1) * p->papillary_radius;
+            s->tips[3 * l + 2] = -p->papillary_depth;
+        }
+        FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 1));
+    } else if (p->test_case == 3) {
+        if (!(p->cc_diameter > 0 && p->sl_diameter > p->anterior_depth && p->anterior_depth > 0 &&
+              p->commissure_height > 0 && p->anterior_height >= p->commissure_height &&
+              p->posterior_height >= p->commissure_height))
+            FIN_TRY(fin_error(FIN_ERR_INPUT, "TC3: inconsistent dimensions (need SL > anterior depth > 0, "
+                                             "leaflet heights >= commissure height > 0)"));
+        if (n % 2)
+            n++; /* commissures at control points 1 and n/2 + 1 */
+        s->n_pairs = 1;
+        FIN_TRY(curve_alloc(&s->annulus[0], "annulus", 1, n));
+        FIN_TRY(curve_alloc(&s->free_edge[0], "free_edge", 1, n));
+        double centroid[3] = {0, 0, 0};
+        for (size_t i = 0; i < n; i++) {
+            double phi = -0.5 * M_PI + 2 * M_PI * (double)i / (double)n;
+            tc3_annulus(p, phi, s->annulus[0].points + 3 * i);
+            for (int k = 0; k < 3; k++)
+                centroid[k] += s->annulus[0].points[3 * i + (size_t)k] / (double)n;
+        }
+        for (size_t i = 0; i < n; i++) {
+            /* r: relative position in the leaflet; first half anterior, second posterior */
+            size_t half = n / 2;
+            double r = (double)(i % half) / (double)half;
+            double mid = i < half ? p->anterior_height : p->posterior_height;
+            double sr = sin(M_PI * r);
+            double H = p->commissure_height + (mid - p->commissure_height) * sr * sr;
+            const double *a = s->annulus[0].points + 3 * i;
+            double in[2] = {centroid[0] - a[0], centroid[1] - a[1]};
+            double ln = sqrt(in[0] * in[0] + in[1] * in[1]);
+            double *f = s->free_edge[0].points + 3 * i;
+            f[0] = a[0] + H * sin(p->tilt) * in[0] / ln;
+            f[1] = a[1] + H * sin(p->tilt) * in[1] / ln;
+            f[2] = a[2] - H * cos(p->tilt);
+        }
+        s->n_commissures = 2;
+        snprintf(s->labels[0], sizeof s->labels[0], "PM");
+        snprintf(s->labels[1], sizeof s->labels[1], "AL");
+        for (int k = 0; k < 3; k++) {
+            s->commissures[k] = s->annulus[0].points[k];
+            s->commissures[3 + k] = s->annulus[0].points[3 * (n / 2) + (size_t)k];
+            s->commissures_free_edge[k] = s->free_edge[0].points[k];
+            s->commissures_free_edge[3 + k] = s->free_edge[0].points[3 * (n / 2) + (size_t)k];
+        }
+        s->n_tips = 2;
+        double zmean = centroid[2];
+        s->tips[0] = -p->papillary_radius; /* posteromedial, below PM */
+        s->tips[1] = p->papillary_offset;
+        s->tips[2] = zmean - p->papillary_depth;
+        s->tips[3] = p->papillary_radius; /* anterolateral, below AL */
+        s->tips[4] = p->papillary_offset;
+        s->tips[5] = zmean - p->papillary_depth;
+        FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 0));
+    } else {
+        FIN_TRY(fin_error(FIN_ERR_USAGE, "unknown test case %d (1, 2 or 3)", p->test_case));
+    }
+    *out = s;
+    s = NULL;
+cleanup:
+    fin_synth_destroy(&s);
+    return status;
+}

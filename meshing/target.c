@@ -1,0 +1,175 @@
+/* target.c: finesse-target, a triangulated target surface from a forward (truth) run.
+ *
+ *     finesse-target FORWARD -o TARGET [--remesh] [--noise SIGMA_MM] [--seed N]
+ *                    [--remove TAG[,TAG...]] [-v] [-q] [-h]
+ *
+ * FORWARD: a result with points and point array "displacement" (any format
+ * fin_mesh_read reads).  TARGET: .vtk, .stl or .vtkhdf (by extension), the
+ * deformed mid-surface as triangles; --remesh makes it share no node with the
+ * FE mesh (vertices at cell centres and edge midpoints, see
+ * meshing/target_surface.h), --noise adds Gaussian noise along the vertex
+ * normals (seeded), --remove leaves out the cells of the named 0/1 cell
+ * arrays (e.g. commissure, to mimic a segmentation that misses the
+ * commissures).  Settings, counts, the smallest distance of a target vertex
+ * to an FE node and the wall time go to metadata "target" (kept in .vtkhdf).
+ *
+ * Exit status: 0 done, 1 failure, 2 usage.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "inputs.h"
+#include "log.h"
+#include "mesh.h"
+#include "surface_io.h"
+#include "target_surface.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PROGRAM "finesse-target"
+
+typedef struct target_ctrl {
+    const char *input, *output;
+    fin_target_settings settings;
+    char remove_text[256];
+    int verbosity, help;
+} target_ctrl;
+
+static void usage(FILE *stream)
+{
+    fprintf(stream,
+            "usage: " PROGRAM " FORWARD -o TARGET [--remesh] [--noise SIGMA_MM] [--seed N]\n"
+            "                      [--remove TAG[,TAG...]] [-v] [-q] [-h]\n"
+            "\n"
+            "Write the deformed mid-surface of a forward result as a triangulated target.\n"
+            "  FORWARD           result with point array \"displacement\" (.vtkhdf .vtk .vtp ...)\n"
+            "  -o TARGET         .vtk, .stl or .vtkhdf\n"
+            "  --remesh          vertices at cell centres and edge midpoints: no FE node shared\n"
+            "  --noise SIGMA     Gaussian noise along the normals, standard deviation in mm (default 0)\n"
+            "  --seed N          noise seed (default 1)\n"
+            "  --remove TAGS     leave out cells tagged in these cell arrays (commissure,coaptation,...)\n"
+            "  -v, --verbose     more detail    -q, --quiet  errors only    -h, --help  this text\n"
+            "Exit status: 0 done, 1 failure, 2 usage.\n");
+}
+
+static int parse(int argc, char **argv, target_ctrl *c)
+{
+    int errors = 0;
+    c->settings.seed = 1;
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int needs = !strcmp(a, "-o") || !strcmp(a, "--noise") || !strcmp(a, "--seed") || !strcmp(a, "--remove");
+        if (needs && i + 1 >= argc) {
+            fin_error(FIN_ERR_USAGE, "%s needs a value", a);
+            errors++;
+            continue;
+        }
+        if (!strcmp(a, "-o"))
+            c->output = argv[++i];
+        else if (!strcmp(a, "--remesh"))
+            c->settings.remesh = 1;
+        else if (!strcmp(a, "--noise")) {
+            char *end = NULL;
+            const char *v = argv[++i];
+            c->settings.noise_sigma = strtod(v, &end);
+            if (end && (!strcmp(end, "mm") || !strcmp(end, " mm")))
+                end += strlen(end);
+            if (!end || *end || !(c->settings.noise_sigma >= 0) || !isfinite(c->settings.noise_sigma)) {
+                fin_error(FIN_ERR_USAGE, "--noise: '%s' is not a length >= 0 in mm", v);
+                errors++;
+            }
+        } else if (!strcmp(a, "--seed")) {
+            char *end = NULL;
+            const char *v = argv[++i];
+            c->settings.seed = strtoul(v, &end, 10);
+            if (!end || *end) {
+                fin_error(FIN_ERR_USAGE, "--seed: '%s' is not a whole number", v);
+                errors++;
+            }
+        } else if (!strcmp(a, "--remove")) {
+            snprintf(c->remove_text, sizeof c->remove_text, "%s", argv[++i]);
+            char *save = NULL;
+            for (char *tok = strtok_r(c->remove_text, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+                while (*tok == ' ')
+                    tok++;
+                if (!*tok)
+                    continue;
+                if (c->settings.n_remove >= FIN_TARGET_MAX_REMOVE) {
+                    fin_error(FIN_ERR_USAGE, "--remove: at most %d tags", FIN_TARGET_MAX_REMOVE);
+                    errors++;
+                    break;
+                }
+                c->settings.remove[c->settings.n_remove++] = tok;
+            }
+        } else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
+            c->help = 1;
+        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
+            c->verbosity = FIN_VERBOSE;
+        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
+            c->verbosity = FIN_QUIET;
+        else if (a[0] == '-') {
+            fin_error(FIN_ERR_USAGE, "unknown option '%s' (see --help)", a);
+            errors++;
+        } else if (!c->input)
+            c->input = a;
+        else {
+            fin_error(FIN_ERR_USAGE, "more than one input file ('%s')", a);
+            errors++;
+        }
+    }
+    if (!c->help && (!c->input || !c->output)) {
+        fin_error(FIN_ERR_USAGE, "need FORWARD and -o TARGET");
+        errors++;
+    }
+    return errors ? FIN_ERR_USAGE : FIN_OK;
+}
+
+static int run(const target_ctrl *ctrl)
+{
+    int status = FIN_OK;
+    double start = fin_wall_seconds();
+    fin_mesh *forward = NULL, *target = NULL;
+    FIN_TRY(fin_mesh_read(ctrl->input, &forward));
+    double min_distance = 0;
+    FIN_TRY(fin_target_build(forward, &ctrl->settings, &target, &min_distance));
+    json_t *removed = json_array();
+    for (size_t r = 0; r < ctrl->settings.n_remove; r++)
+        json_array_append_new(removed, json_string(ctrl->settings.remove[r]));
+    json_t *info = json_pack("{s:s, s:s, s:b, s:f, s:I, s:o, s:I, s:I, s:f, s:f}", "program", PROGRAM,
+                             "forward", ctrl->input, "remesh", ctrl->settings.remesh, "noise_sigma_mm",
+                             ctrl->settings.noise_sigma, "seed", (json_int_t)ctrl->settings.seed, "removed",
+                             removed, "points", (json_int_t)target->n_points, "triangles",
+                             (json_int_t)target->n_cells, "min_distance_to_fe_node_mm", min_distance,
+                             "wall_time_s", fin_wall_seconds() - start);
+    if (!info)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory for metadata"));
+    FIN_TRY(fin_mesh_set_metadata(target, "target", info));
+    FIN_TRY(fin_mesh_write(target, ctrl->output, FIN_SPACE_LPS));
+    fin_info("wrote %s: %zu points, %zu triangles%s; nearest FE node %.4f mm away", ctrl->output,
+             target->n_points, target->n_cells, ctrl->settings.remesh ? " (re-meshed)" : "", min_distance);
+cleanup:
+    fin_mesh_destroy(&forward);
+    fin_mesh_destroy(&target);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    target_ctrl ctrl;
+    memset(&ctrl, 0, sizeof ctrl);
+    fin_log_init(PROGRAM);
+    if (parse(argc, argv, &ctrl) != FIN_OK) {
+        usage(stderr);
+        return 2;
+    }
+    if (ctrl.help) {
+        usage(stdout);
+        return 0;
+    }
+    fin_log_set_verbosity(ctrl.verbosity);
+    int status = run(&ctrl);
+    return status == FIN_OK ? 0 : status == FIN_ERR_USAGE ? 2 : 1;
+}

@@ -1,0 +1,252 @@
+/* target_surface.c: target surfaces from forward results (see target_surface.h).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "target_surface.h"
+
+#include "bvh.h"
+#include "log.h"
+#include "quality.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <string.h>
+
+/* Index of the undirected edge (a, b) in the sorted edge list. */
+static size_t edge_index(const fin_edge *edges, size_t n, int64_t a, int64_t b)
+{
+    int64_t lo = a < b ? a : b, hi = a < b ? b : a;
+    size_t l = 0, h = n;
+    while (l < h) {
+        size_t m = (l + h) / 2;
+        if (edges[m].a < lo || (edges[m].a == lo && edges[m].b < hi))
+            l = m + 1;
+        else
+            h = m;
+    }
+    return l;
+}
+
+static int add_triangle(fin_mesh *mesh, int64_t a, int64_t b, int64_t c)
+{
+    int64_t ids[3] = {a, b, c};
+    return fin_mesh_add_cell(mesh, FIN_CELL_TRIANGLE, 3, ids);
+}
+
+/* Vertex normals (area weighted) and the noise along them. */
+static int add_noise(fin_mesh *mesh, double sigma, unsigned long seed)
+{
+    double *normals = fin_calloc(3 * mesh->n_points + 1, sizeof *normals);
+    if (!normals)
+        return fin_error(FIN_ERR_MEMORY, "out of memory for normals");
+    for (size_t c = 0; c < mesh->n_cells; c++) {
+        double n[3];
+        fin_cell_normal(mesh, c, n);
+        const int64_t *ids = fin_mesh_cell_points(mesh, c);
+        for (size_t k = 0; k < fin_mesh_cell_size(mesh, c); k++)
+            for (int d = 0; d < 3; d++)
+                normals[3 * ids[k] + d] += n[d];
+    }
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    if (!rng) {
+        fin_free(normals);
+        return fin_error(FIN_ERR_MEMORY, "out of memory for the random generator");
+    }
+    gsl_rng_set(rng, seed);
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        double *n = normals + 3 * i, len = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        double g = gsl_ran_gaussian(rng, sigma);
+        if (len > 0)
+            for (int d = 0; d < 3; d++)
+                mesh->points[3 * i + d] += g * n[d] / len;
+    }
+    gsl_rng_free(rng);
+    fin_free(normals);
+    return FIN_OK;
+}
+
+int fin_target_build(const fin_mesh *forward, const fin_target_settings *s, fin_mesh **out,
+                     double *min_node_distance)
+{
+    int status = FIN_OK;
+    fin_mesh *deformed = NULL, *target = NULL;
+    double *x = NULL, *verts = NULL;
+    unsigned char *keep = NULL;
+    fin_edge *edges = NULL;
+    int64_t *map = NULL, *ring_start = NULL, *ring = NULL, *chain = NULL;
+    fin_point_tree *tree = NULL;
+    size_t n_edges = 0;
+    *out = NULL;
+    if (!fin_mesh_point_array(forward, "displacement"))
+        return fin_error(FIN_ERR_INPUT, "the forward result has no point array \"displacement\"");
+    FIN_TRY(fin_mesh_current_points(forward, &x));
+    keep = fin_malloc(forward->n_cells + 1);
+    if (!keep)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+    memset(keep, 1, forward->n_cells + 1);
+    for (size_t r = 0; r < s->n_remove; r++) {
+        const fin_array *tag = fin_mesh_cell_array(forward, s->remove[r]);
+        if (!tag || tag->type != FIN_ARRAY_INT)
+            FIN_TRY(fin_error(FIN_ERR_INPUT, "no int cell array \"%s\" to remove", s->remove[r]));
+        for (size_t c = 0; c < forward->n_cells; c++)
+            if (tag->ints[c])
+                keep[c] = 0;
+    }
+    /* A copy at the deformed position holding the kept cells only. */
+    FIN_TRY(fin_mesh_create(&deformed));
+    FIN_TRY(fin_mesh_set_points(deformed, forward->n_points, x));
+    for (size_t c = 0; c < forward->n_cells; c++)
+        if (keep[c])
+            FIN_TRY(fin_mesh_add_cell(deformed, (enum fin_cell_type)forward->cell_types[c],
+                                      fin_mesh_cell_size(forward, c), fin_mesh_cell_points(forward, c)));
+    if (deformed->n_cells == 0)
+        FIN_TRY(fin_error(FIN_ERR_INPUT, "every cell was removed: the target would be empty"));
+    FIN_TRY(fin_mesh_create(&target));
+    size_t nc = deformed->n_cells, np = deformed->n_points;
+    if (!s->remesh) {
+        /* Plain: the FE nodes used by kept cells, renumbered. */
+        map = fin_malloc((np + 1) * sizeof *map);
+        verts = fin_malloc(3 * (np + 1) * sizeof *verts);
+        if (!map || !verts)
+            FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+        for (size_t i = 0; i < np; i++)
+            map[i] = -1;
+        size_t nv = 0;
+        for (size_t c = 0; c < nc; c++) {
+            const int64_t *ids = fin_mesh_cell_points(deformed, c);
+            for (size_t k = 0; k < fin_mesh_cell_size(deformed, c); k++)
+                if (map[ids[k]] < 0) {
+                    map[ids[k]] = (int64_t)nv;
+                    memcpy(verts + 3 * nv, x + 3 * ids[k], 3 * sizeof *verts);
+                    nv++;
+                }
+        }
+        FIN_TRY(fin_mesh_set_points(target, nv, verts));
+        for (size_t c = 0; c < nc; c++) {
+            const int64_t *ids = fin_mesh_cell_points(deformed, c);
+            FIN_TRY(add_triangle(target, map[ids[0]], map[ids[1]], map[ids[2]]));
+            if (fin_mesh_cell_size(deformed, c) == 4)
+                FIN_TRY(add_triangle(target, map[ids[0]], map[ids[2]], map[ids[3]]));
+        }
+    } else {
+        FIN_TRY(fin_mesh_edges(deformed, &edges, &n_edges, NULL));
+        /* vertices: cell centres 0..nc-1, then edge midpoints nc..nc+n_edges-1 */
+        verts = fin_malloc(3 * (nc + n_edges) * sizeof *verts);
+        if (!verts)
+            FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+        for (size_t c = 0; c < nc; c++)
+            fin_cell_centroid(deformed, c, verts + 3 * c);
+        for (size_t e = 0; e < n_edges; e++)
+            for (int d = 0; d < 3; d++)
+                verts[3 * (nc + e) + (size_t)d] = 0.5 * (x[3 * edges[e].a + d] + x[3 * edges[e].b + d]);
+        FIN_TRY(fin_mesh_set_points(target, nc + n_edges, verts));
+        /* Inner diamonds. */
+        for (size_t c = 0; c < nc; c++) {
+            const int64_t *ids = fin_mesh_cell_points(deformed, c);
+            size_t n = fin_mesh_cell_size(deformed, c);
+            for (size_t k = 0; k < n; k++) {
+                size_t e0 = edge_index(edges, n_edges, ids[k], ids[(k + 1) % n]);
+                size_t e1 = edge_index(edges, n_edges, ids[(k + 1) % n], ids[(k + 2) % n]);
+                FIN_TRY(add_triangle(target, (int64_t)c, (int64_t)(nc + e0), (int64_t)(nc + e1)));
+            }
+        }
+        /* Corners: per node, the ring of (next-edge midpoint -> prev-edge midpoint) links. */
+        ring_start = fin_calloc(np + 1, sizeof *ring_start);
+        size_t total = (size_t)deformed->offsets[nc];
+        ring = fin_malloc(2 * (total + 1) * sizeof *ring);
+        chain = fin_malloc((total + 2) * sizeof *chain);
+        if (!ring_start || !ring || !chain)
+            FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+        for (size_t c = 0; c < nc; c++) {
+            const int64_t *ids = fin_mesh_cell_points(deformed, c);
+            for (size_t k = 0; k < fin_mesh_cell_size(deformed, c); k++)
+                ring_start[ids[k] + 1]++;
+        }
+        for (size_t i = 0; i < np; i++)
+            ring_start[i + 1] += ring_start[i];
+        {
+            int64_t *fill = fin_calloc(np + 1, sizeof *fill);
+            if (!fill)
+                FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+            for (size_t c = 0; c < nc; c++) {
+                const int64_t *ids = fin_mesh_cell_points(deformed, c);
+                size_t n = fin_mesh_cell_size(deformed, c);
+                for (size_t k = 0; k < n; k++) {
+                    int64_t v = ids[k], next = ids[(k + 1) % n], prev = ids[(k + n - 1) % n];
+                    int64_t slot = ring_start[v] + fill[v]++;
+                    ring[2 * slot] = (int64_t)edge_index(edges, n_edges, v, next);
+                    ring[2 * slot + 1] = (int64_t)edge_index(edges, n_edges, v, prev);
+                }
+            }
+            fin_free(fill);
+        }
+        for (size_t v = 0; v < np; v++) {
+            int64_t b = ring_start[v], e = ring_start[v + 1], r = e - b;
+            if (r == 0)
+                continue;
+            /* start: a link whose "from" edge is no link's "to" edge (open fan), else any */
+            int64_t start = b;
+            for (int64_t i = b; i < e; i++) {
+                int found = 0;
+                for (int64_t j = b; j < e; j++)
+                    if (ring[2 * j + 1] == ring[2 * i])
+                        found = 1;
+                if (!found) {
+                    start = i;
+                    break;
+                }
+            }
+            size_t len = 0;
+            int64_t cur = start;
+            chain[len++] = ring[2 * cur];
+            for (int64_t steps = 0; steps < r; steps++) {
+                int64_t to = ring[2 * cur + 1];
+                if (to == chain[0])
+                    break; /* closed ring */
+                chain[len++] = to;
+                int64_t next = -1;
+                for (int64_t j = b; j < e; j++)
+                    if (ring[2 * j] == to)
+                        next = j;
+                if (next < 0)
+                    break; /* open fan ends */
+                cur = next;
+            }
+            for (size_t i = 1; i + 1 < len; i++)
+                FIN_TRY(add_triangle(target, (int64_t)(nc + (size_t)chain[0]), (int64_t)(nc + (size_t)chain[i]),
+                                     (int64_t)(nc + (size_t)chain[i + 1])));
+        }
+    }
+    if (s->noise_sigma > 0)
+        FIN_TRY(add_noise(target, s->noise_sigma, s->seed));
+    if (min_node_distance) {
+        double best = HUGE_VAL;
+        FIN_TRY(fin_point_tree_create(forward->n_points, x, NULL, &tree));
+        for (size_t i = 0; i < target->n_points; i++) {
+            double d2 = 0;
+            if (fin_point_tree_nearest(tree, target->points + 3 * i, &d2) >= 0 && d2 < best)
+                best = d2;
+        }
+        *min_node_distance = sqrt(best);
+    }
+    json_decref(target->metadata);
+    target->metadata = json_deep_copy(forward->metadata);
+    if (!target->metadata)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory for metadata"));
+    *out = target;
+    target = NULL;
+cleanup:
+    fin_point_tree_destroy(&tree);
+    fin_mesh_destroy(&deformed);
+    fin_mesh_destroy(&target);
+    fin_free(x);
+    fin_free(verts);
+    fin_free(keep);
+    fin_free(edges);
+    fin_free(map);
+    fin_free(ring_start);
+    fin_free(ring);
+    fin_free(chain);
+    return status;
+}

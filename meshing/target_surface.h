@@ -1,0 +1,48 @@
+/* target_surface.h: a triangulated target surface from a forward result.
+ *
+ * Deformed mid-surface x = X + displacement of every cell that is not in a
+ * removed region (cell arrays named in the settings, value != 0).
+ *
+ * Plain: each triangle as is, each quad split along its 0-2 diagonal, on the
+ * FE nodes.
+ *
+ * Re-meshed ("medial dual", shares no node with the FE mesh): the vertices
+ * are the cell centres (corner averages: the bilinear quad's point at
+ * xi = eta = 0) and the edge midpoints (on the straight FE edges), so every
+ * vertex lies on the deformed FE surface.  Each cell gives the triangles
+ * (centre, m_k, m_k+1) between consecutive edge midpoints (its inner
+ * diamond); the corner triangles (v, m, m') around each FE node v are
+ * replaced by a fan over the ring of midpoints around v, which drops v and
+ * cuts its corner by a chord (distance O(h^2 curvature), the size of the
+ * FE surface's own discretisation error).  At the boundary the surface then
+ * ends at the chords between consecutive boundary-edge midpoints.
+ *
+ * Noise: each vertex moves by sigma * N(0,1) along its area-weighted vertex
+ * normal (GSL mt19937 seeded with the given seed: the same seed gives the same surface).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#ifndef FIN_TARGET_SURFACE_H
+#define FIN_TARGET_SURFACE_H
+
+#include "mesh.h"
+
+enum { FIN_TARGET_MAX_REMOVE = 8 };
+
+typedef struct fin_target_settings {
+    int remesh;                   /**< 1: medial-dual re-mesh (no shared node) */
+    double noise_sigma;           /**< mm; 0: none */
+    unsigned long seed;           /**< noise seed */
+    size_t n_remove;
+    const char *remove[FIN_TARGET_MAX_REMOVE]; /**< cell arrays whose cells are left out */
+} fin_target_settings;
+
+/**
+ * Build the target from @p forward (needs point array "displacement").
+ * The output carries the input's metadata; @p min_node_distance (may be
+ * NULL) gets the smallest distance from a target vertex to an FE node, mm.
+ */
+int fin_target_build(const fin_mesh *forward, const fin_target_settings *settings, fin_mesh **out,
+                     double *min_node_distance);
+
+#endif /* FIN_TARGET_SURFACE_H */

@@ -1,0 +1,382 @@
+/* test_stages.c: finesse-synth, finesse-loft, finesse-annulus and finesse-target
+ * end to end through their files, bad inputs, and the real Texas TriValve data.
+ */
+#include "bvh.h"
+#include "log.h"
+#include "markups.h"
+#include "mesh.h"
+#include "quality.h"
+#include "surface_io.h"
+#include "test.h"
+
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+static char out[16384];
+
+static int synth_and_loft(int tc, const char *dir, const char *extra)
+{
+    int rc = test_run(out, sizeof out, "%s/finesse-synth tc%d -o %s -q", test_bin_dir(), tc, dir);
+    if (rc != 0)
+        return rc;
+    return test_run(out, sizeof out, "%s/finesse-loft -c %s/case.ini -o %s/mesh.vtkhdf %s", test_bin_dir(), dir,
+                    dir, extra ? extra : "");
+}
+
+static size_t count_ones(const fin_array *a)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < a->tuples; i++)
+        n += a->ints[i] != 0;
+    return n;
+}
+
+/* All three cases: synth + loft write a valid tagged mesh with its quality in the metadata. */
+static void test_cases_end_to_end(void)
+{
+    const size_t expect_leaflets[4] = {0, 1, 2, 2};
+    const char *tmp = test_tmp_dir(); /* a fresh folder per call */
+    for (int tc = 1; tc <= 3; tc++) {
+        char dir[600], path[700];
+        snprintf(dir, sizeof dir, "%s/tc%d", tmp, tc);
+        int rc = synth_and_loft(tc, dir, NULL);
+        TEST_CHECK(rc == 0, "tc%d: exit %d: %s", tc, rc, out);
+        TEST_CHECK(strstr(out, "min scaled Jacobian") != NULL, "quality report on stdout: %s", out);
+        snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
+        fin_mesh *mesh = NULL;
+        TEST_OK(fin_mesh_read(path, &mesh));
+        const char *cells[] = {"leaflet", "commissure", "coaptation", "belly"};
+        for (int k = 0; k < 4; k++)
+            TEST_CHECK(fin_mesh_cell_array(mesh, cells[k]) != NULL, "tc%d: cell array %s", tc, cells[k]);
+        TEST_CHECK(fin_mesh_point_array(mesh, "annulus") && fin_mesh_point_array(mesh, "free_edge"),
+                   "tc%d: point arrays", tc);
+        TEST_CHECK(fin_mesh_node_set(mesh, "annulus") != NULL, "tc%d: node set annulus", tc);
+        int max_leaflet = 0;
+        const fin_array *leaf = fin_mesh_cell_array(mesh, "leaflet");
+        for (size_t c = 0; c < mesh->n_cells; c++)
+            if (leaf->ints[c] > max_leaflet)
+                max_leaflet = leaf->ints[c];
+        TEST_CHECK((size_t)max_leaflet == expect_leaflets[tc], "tc%d: %d leaflets", tc, max_leaflet);
+        json_t *q = json_object_get(json_object_get(mesh->metadata, "loft"), "quality");
+        TEST_CHECK(q && json_real_value(json_object_get(q, "min_scaled_jacobian")) > 0.5,
+                   "tc%d: quality in metadata", tc);
+        TEST_CHECK(json_object_get(mesh->metadata, "settings") != NULL, "tc%d: settings in metadata", tc);
+        if (tc == 1)
+            TEST_CHECK(count_ones(fin_mesh_point_array(mesh, "free_edge")) == 0, "tc1 has no free edge");
+        if (tc == 3)
+            TEST_CHECK(count_ones(fin_mesh_cell_array(mesh, "commissure")) > 0, "tc3 commissure region");
+        fin_mesh_destroy(&mesh);
+    }
+    /* the chordae file of tc3 */
+    char path[700];
+    snprintf(path, sizeof path, "%s/tc3/chordae.json", tmp);
+    json_error_t err;
+    json_t *ch = json_load_file(path, 0, &err);
+    TEST_CHECK(ch && json_array_size(json_object_get(ch, "chordae")) == 24 &&
+                   json_array_size(json_object_get(ch, "papillary_tips")) == 2,
+               "chordae.json: %s", err.text);
+    json_decref(ch);
+}
+
+/* Write a curve markup file by hand (any number of points, any type). */
+static void write_curve_json(const char *path, const char *type, const double *p, size_t n)
+{
+    FILE *f = fopen(path, "w");
+    fprintf(f, "{\"markups\": [{\"type\": \"%s\", \"coordinateSystem\": \"LPS\", \"controlPoints\": [", type);
+    for (size_t i = 0; i < n; i++)
+        fprintf(f, "%s{\"label\": \"P%zu\", \"position\": [%.17g, %.17g, %.17g], \"positionStatus\": \"defined\"}",
+                i ? ", " : "", i + 1, p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    fprintf(f, "]}]}\n");
+    fclose(f);
+}
+
+static void circle(double r, double z, size_t n, int reverse, double *p)
+{
+    for (size_t i = 0; i < n; i++) {
+        double phi = 2 * M_PI * (double)i / (double)n * (reverse ? -1 : 1);
+        p[3 * i] = r * cos(phi), p[3 * i + 1] = r * sin(phi), p[3 * i + 2] = z;
+    }
+}
+
+/* Each bad input: exit 1, one clear message, no output file. */
+static void test_loft_bad_inputs(void)
+{
+    const char *d = test_tmp_dir();
+    char a[600], f[600], c[600], o[600];
+    double p[3 * 40], q[3 * 40];
+    snprintf(a, sizeof a, "%s/annulus.mrk.json", d);
+    snprintf(f, sizeof f, "%s/free_edge.mrk.json", d);
+    snprintf(c, sizeof c, "%s/commissures.mrk.json", d);
+    snprintf(o, sizeof o, "%s/mesh.vtkhdf", d);
+    struct {
+        const char *what, *expect;
+    } cases[5] = {{"open curve for a disc", "is an open Curve"},
+                  {"two points", "at least 3"},
+                  {"figure eight", "crosses itself"},
+                  {"commissure off its curve", "from the nearer curve"},
+                  {"opposite directions", "opposite directions"}};
+    for (int k = 0; k < 5; k++) {
+        char extra[1400] = "";
+        circle(10, 0, 32, 0, p);
+        circle(6, -8, 32, k == 4, q);
+        if (k == 0)
+            write_curve_json(a, "Curve", p, 32);
+        else if (k == 1)
+            write_curve_json(a, "ClosedCurve", p, 2);
+        else if (k == 2) {
+            for (int i = 0; i < 40; i++) {
+                double t = 2 * M_PI * i / 40.0;
+                p[3 * i] = 10 * sin(t), p[3 * i + 1] = 5 * sin(2 * t), p[3 * i + 2] = 0;
+            }
+            write_curve_json(a, "ClosedCurve", p, 40);
+        } else
+            write_curve_json(a, "ClosedCurve", p, 32);
+        if (k >= 3) {
+            write_curve_json(f, "ClosedCurve", q, 32);
+            double com[6] = {10, 0, 0, 6, 0, -8};
+            if (k == 3)
+                com[2] = 2.5; /* 2.5 mm above the annulus: off both curves */
+            write_curve_json(c, "Fiducial", com, 2);
+            snprintf(extra, sizeof extra, "--free-edge %s --commissures %s", f, c);
+        }
+        remove(o);
+        int rc = test_run(out, sizeof out, "%s/finesse-loft --annulus %s %s -o %s", test_bin_dir(), a, extra, o);
+        TEST_CHECK(rc == 1, "%s: exit %d (%s)", cases[k].what, rc, out);
+        TEST_CHECK(strstr(out, cases[k].expect) != NULL, "%s: message '%s'", cases[k].what, out);
+        TEST_CHECK(strstr(out, "error:") != NULL && !test_file_exists(o), "%s: nothing written", cases[k].what);
+    }
+    /* usage errors exit 2 */
+    int rc = test_run(out, sizeof out, "%s/finesse-loft --bogus", test_bin_dir());
+    TEST_CHECK(rc == 2, "unknown option exit %d", rc);
+    rc = test_run(out, sizeof out, "%s/finesse-synth tc4 -o %s/x", test_bin_dir(), d);
+    TEST_CHECK(rc == 2, "synth tc4 exit %d", rc);
+}
+
+/* A .vtk of the tc3 loft, imported with the curves, gets the same node tags. */
+static void test_import_vtk(void)
+{
+    char dir[600], vtk[700];
+    snprintf(dir, sizeof dir, "%s/tc3", test_tmp_dir());
+    snprintf(vtk, sizeof vtk, "%s/loft.vtk", dir);
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-synth tc3 -o %s -q", test_bin_dir(), dir) == 0, "%s", out);
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-loft -c %s/case.ini -o %s -q", test_bin_dir(), dir, vtk) == 0,
+               "%s", out);
+    int rc = test_run(out, sizeof out, "%s/finesse-loft -c %s/case.ini --import %s -o %s/imported.vtkhdf",
+                      test_bin_dir(), dir, vtk, dir);
+    TEST_CHECK(rc == 0, "import exit %d: %s", rc, out);
+    TEST_CHECK(strstr(out, "annulus agrees with the input file's own tags at 3450 of 3450") &&
+                   strstr(out, "free_edge agrees with the input file's own tags at 3450 of 3450"),
+               "same annulus and free-edge nodes: %s", out);
+}
+
+static double similarity_scale = 1.05;
+static void similarity(const double *x, double *y)
+{
+    /* rotation by 0.3 rad about z, then about x by 0.2 rad, scale, translate */
+    double c = cos(0.3), s = sin(0.3), a[3] = {c * x[0] - s * x[1], s * x[0] + c * x[1], x[2]};
+    double c2 = cos(0.2), s2 = sin(0.2), b[3] = {a[0], c2 * a[1] - s2 * a[2], s2 * a[1] + c2 * a[2]};
+    y[0] = similarity_scale * b[0] + 0.7, y[1] = similarity_scale * b[1] - 1.1, y[2] = similarity_scale * b[2] + 2.3;
+}
+
+/* finesse-annulus reproduces a rigid motion + uniform scaling of the annulus at
+ * every annulus node to 1e-9 mm: the whole construction is similarity
+ * equivariant (curve.h), so only Newton tolerances (1e-14 relative) and
+ * round-off remain; the markup files keep 17 digits. */
+static void test_annulus_similarity_files(void)
+{
+    char dir[600], path[800];
+    snprintf(dir, sizeof dir, "%s/tc3", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
+    fin_markup *m = NULL;
+    snprintf(path, sizeof path, "%s/annulus.mrk.json", dir);
+    TEST_OK(fin_markup_read(path, 0, &m));
+    for (size_t i = 0; i < m->n_points; i++) {
+        double y[3];
+        similarity(m->points + 3 * i, y);
+        memcpy(m->points + 3 * i, y, sizeof y);
+    }
+    snprintf(path, sizeof path, "%s/systolic.mrk.json", dir);
+    TEST_OK(fin_markup_write(m, path));
+    fin_markup_destroy(&m);
+    int rc = test_run(out, sizeof out, "%s/finesse-annulus -c %s/case.ini --mesh %s/mesh.vtkhdf --systolic %s -o %s/disp.vtkhdf",
+                      test_bin_dir(), dir, dir, path, dir);
+    TEST_CHECK(rc == 0, "annulus exit %d: %s", rc, out);
+    TEST_CHECK(strstr(out, "perimeter: diastolic") != NULL, "report: %s", out);
+    snprintf(path, sizeof path, "%s/disp.vtkhdf", dir);
+    fin_mesh *mesh = NULL;
+    TEST_OK(fin_mesh_read(path, &mesh));
+    const fin_array *u = fin_mesh_point_array(mesh, "annulus_displacement"), *tag = fin_mesh_point_array(mesh, "annulus");
+    TEST_CHECK(u && u->components == 3 && tag, "annulus_displacement array");
+    double worst = 0;
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        double y[3];
+        similarity(mesh->points + 3 * i, y);
+        for (int k = 0; k < 3; k++) {
+            double e = tag->ints[i] ? fabs(mesh->points[3 * i + k] + u->reals[3 * i + k] - y[k])
+                                    : fabs(u->reals[3 * i + k]);
+            if (e > worst)
+                worst = e;
+        }
+    }
+    TEST_CHECK(worst < 1e-9, "similarity reproduced to %.3g mm (bound 1e-9 mm), zero off the annulus", worst);
+    json_t *info = json_object_get(mesh->metadata, "annulus");
+    TEST_CLOSE(json_real_value(json_object_get(info, "perimeter_systolic_mm")) /
+                   json_real_value(json_object_get(info, "perimeter_diastolic_mm")),
+               similarity_scale, 1e-12, 0, "perimeters scale exactly");
+    fin_mesh_destroy(&mesh);
+}
+
+/* finesse-target: re-meshed, noisy, with regions removed. */
+static void test_target(void)
+{
+    char dir[600], path[800], fwd[800];
+    snprintf(dir, sizeof dir, "%s/tc3", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
+    snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
+    fin_mesh *mesh = NULL, *target = NULL;
+    TEST_OK(fin_mesh_read(path, &mesh));
+    fin_array *u = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        const double *x = mesh->points + 3 * i;
+        u->reals[3 * i + 2] = 0.02 * (x[0] * x[0] + x[1] * x[1]) * (1 + 0.1 * x[2]);
+        u->reals[3 * i] = 0.05 * x[1];
+    }
+    snprintf(fwd, sizeof fwd, "%s/forward.vtkhdf", dir);
+    TEST_OK(fin_mesh_write(mesh, fwd, FIN_SPACE_LPS));
+    double *x = NULL;
+    TEST_OK(fin_mesh_current_points(mesh, &x));
+    fin_mesh_quality q;
+    fin_mesh *deformed = NULL;
+    TEST_OK(fin_mesh_copy(mesh, &deformed));
+    memcpy(deformed->points, x, 3 * mesh->n_points * sizeof *x);
+    TEST_OK(fin_mesh_quality_compute(deformed, &q));
+    /* re-meshed, no noise */
+    int rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/target.vtk --remesh", test_bin_dir(), fwd, dir);
+    TEST_CHECK(rc == 0, "target exit %d: %s", rc, out);
+    snprintf(path, sizeof path, "%s/target.vtk", dir);
+    TEST_OK(fin_mesh_read(path, &target));
+    fin_edge *edges = NULL;
+    size_t n_edges = 0;
+    TEST_OK(fin_mesh_edges(mesh, &edges, &n_edges, NULL));
+    fin_free(edges);
+    TEST_CHECK(target->n_points == mesh->n_cells + n_edges, "vertices: %zu cell centres + %zu edge midpoints, got %zu",
+               mesh->n_cells, n_edges, target->n_points);
+    fin_point_tree *tree = NULL;
+    TEST_OK(fin_point_tree_create(mesh->n_points, x, NULL, &tree));
+    double min_d2 = HUGE_VAL;
+    for (size_t i = 0; i < target->n_points; i++) {
+        double d2;
+        fin_point_tree_nearest(tree, target->points + 3 * i, &d2);
+        if (d2 < min_d2)
+            min_d2 = d2;
+    }
+    fin_point_tree_destroy(&tree);
+    /* the nearest vertex is an edge midpoint: half the shortest edge away */
+    TEST_CHECK(sqrt(min_d2) >= 0.49 * q.min_edge, "no shared node: nearest %.4f mm, shortest edge %.4f mm",
+               sqrt(min_d2), q.min_edge);
+    fin_mesh_quality tq;
+    TEST_OK(fin_mesh_quality_compute(target, &tq));
+    /* area: only the corners at the boundary are cut (O(h^2) per boundary node), and
+     * warped quads differ from their chords by O(h^2 curvature): within 1 %. */
+    TEST_CLOSE(tq.area, q.area, 0, 0.01, "medial-dual re-mesh keeps the area but the boundary corners");
+    TEST_CHECK(tq.n_inverted == 0 && tq.n_inconsistent == 0, "target triangles consistently oriented");
+    fin_mesh_destroy(&target);
+    /* noise: same seed, same surface; the offsets along the normals have std sigma */
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-target %s -o %s/n1.vtkhdf --remesh --noise 0.1 --seed 7",
+                        test_bin_dir(), fwd, dir) == 0, "%s", out);
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-target %s -o %s/n2.vtkhdf --remesh --noise 0.1 --seed 7",
+                        test_bin_dir(), fwd, dir) == 0, "%s", out);
+    fin_mesh *n1 = NULL, *n2 = NULL, *clean = NULL;
+    snprintf(path, sizeof path, "%s/n1.vtkhdf", dir);
+    TEST_OK(fin_mesh_read(path, &n1));
+    snprintf(path, sizeof path, "%s/n2.vtkhdf", dir);
+    TEST_OK(fin_mesh_read(path, &n2));
+    snprintf(path, sizeof path, "%s/target.vtk", dir);
+    TEST_OK(fin_mesh_read(path, &clean));
+    TEST_CHECK(n1->n_points == clean->n_points && memcmp(n1->points, n2->points, 3 * n1->n_points * sizeof(double)) == 0,
+               "same seed, same noise");
+    double sum2 = 0;
+    for (size_t i = 0; i < n1->n_points; i++)
+        for (int k = 0; k < 3; k++) {
+            double dd = n1->points[3 * i + k] - clean->points[3 * i + k];
+            sum2 += dd * dd;
+        }
+    double sd = sqrt(sum2 / (double)n1->n_points);
+    /* ~6900 samples: the sample std is within 1/sqrt(2N) = 0.9 % of sigma (1 sd); 5 % is > 5 sd
+     * (the .vtk text round trip adds < 1e-6 mm) */
+    TEST_CLOSE(sd, 0.1, 0, 0.05, "noise standard deviation");
+    fin_mesh_destroy(&n1);
+    fin_mesh_destroy(&n2);
+    fin_mesh_destroy(&clean);
+    /* removal of the commissure cells */
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-target %s -o %s/cut.stl --remove commissure", test_bin_dir(),
+                        fwd, dir) == 0, "%s", out);
+    snprintf(path, sizeof path, "%s/cut.stl", dir);
+    TEST_OK(fin_mesh_read(path, &target));
+    size_t kept = 0;
+    const fin_array *com = fin_mesh_cell_array(mesh, "commissure");
+    for (size_t c = 0; c < mesh->n_cells; c++)
+        kept += com->ints[c] == 0;
+    TEST_CHECK(target->n_cells == 2 * kept, "plain split: 2 triangles per kept quad (%zu vs %zu)", target->n_cells,
+               2 * kept);
+    fin_mesh_destroy(&target);
+    /* no displacement: refused, nothing written */
+    rc = test_run(out, sizeof out, "%s/finesse-target %s/mesh.vtkhdf -o %s/bad.vtk", test_bin_dir(), dir, dir);
+    snprintf(path, sizeof path, "%s/bad.vtk", dir);
+    TEST_CHECK(rc == 1 && strstr(out, "displacement") && !test_file_exists(path), "no displacement refused: %s", out);
+    fin_free(x);
+    fin_mesh_destroy(&deformed);
+    fin_mesh_destroy(&mesh);
+}
+
+
+/* --medial pulls the interior onto the surface and keeps the boundary on its curve;
+ * a too strict min_scaled_jacobian is refused with nothing written. */
+static void test_medial_and_refusal(void)
+{
+    const char *tmp = test_tmp_dir();
+    char dir[600], medial[700], path[800];
+    snprintf(dir, sizeof dir, "%s/tc1", tmp);
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-synth tc1 -o %s -q", test_bin_dir(), dir) == 0, "%s", out);
+    /* medial surface: the plane z = 0.5 (two triangles, 40 mm square) */
+    fin_mesh *plane = NULL;
+    const double xyz[] = {-20, -20, 0.5, 20, -20, 0.5, 20, 20, 0.5, -20, 20, 0.5};
+    const int64_t t0[] = {0, 1, 2}, t1[] = {0, 2, 3};
+    TEST_OK(fin_mesh_create(&plane));
+    TEST_OK(fin_mesh_set_points(plane, 4, xyz));
+    TEST_OK(fin_mesh_add_cell(plane, FIN_CELL_TRIANGLE, 3, t0));
+    TEST_OK(fin_mesh_add_cell(plane, FIN_CELL_TRIANGLE, 3, t1));
+    snprintf(medial, sizeof medial, "%s/medial.stl", dir);
+    TEST_OK(fin_mesh_write(plane, medial, FIN_SPACE_LPS));
+    fin_mesh_destroy(&plane);
+    int rc = test_run(out, sizeof out, "%s/finesse-loft -c %s/case.ini --medial %s -o %s/pulled.vtkhdf", test_bin_dir(),
+                      dir, medial, dir);
+    TEST_CHECK(rc == 0, "medial exit %d: %s", rc, out);
+    snprintf(path, sizeof path, "%s/pulled.vtkhdf", dir);
+    fin_mesh *mesh = NULL;
+    TEST_OK(fin_mesh_read(path, &mesh));
+    const fin_array *ann = fin_mesh_point_array(mesh, "annulus");
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        double z = mesh->points[3 * i + 2];
+        /* .stl stores float32: 0.5 is exact */
+        TEST_CHECK(ann->ints[i] ? z == 0 : fabs(z - 0.5) < 1e-12, "node %zu at z %g (annulus %d)", i, z,
+                   ann->ints[i]);
+    }
+    fin_mesh_destroy(&mesh);
+    snprintf(path, sizeof path, "%s/strict.vtkhdf", dir);
+    rc = test_run(out, sizeof out, "%s/finesse-loft -c %s/case.ini --set mesh.min_scaled_jacobian=0.99 -o %s",
+                  test_bin_dir(), dir, path);
+    TEST_CHECK(rc == 1 && strstr(out, "refusing to write") && !test_file_exists(path), "strict refusal: %s", out);
+}
+
+
+TEST_MAIN(TEST(test_cases_end_to_end), TEST(test_medial_and_refusal), TEST(test_loft_bad_inputs), TEST(test_import_vtk),
+          TEST(test_annulus_similarity_files), TEST(test_target))

@@ -1,0 +1,145 @@
+/* test_enforce_gap.c: the enforcement traction on one face against closed
+ * forms and its tangent against finite differences. */
+#include "bvh.h"
+#include "enforce_gap.h"
+#include "log.h"
+#include "test.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+/* A target made of two large triangles in the plane z = height, tilted by
+ * slope (z = height + slope*x); flip reverses the triangle orientation. */
+typedef struct plane_target {
+    double points[12];
+    int64_t triangles[6];
+    fin_bvh *bvh;
+    fin_enforce_target target;
+} plane_target;
+
+static int plane_target_create(plane_target *t, double height, double slope, int flip, double radius)
+{
+    const double corners[4][2] = {{-50, -50}, {50, -50}, {50, 50}, {-50, 50}};
+    for (int k = 0; k < 4; k++) {
+        t->points[3 * k] = corners[k][0];
+        t->points[3 * k + 1] = corners[k][1];
+        t->points[3 * k + 2] = height + slope * corners[k][0];
+    }
+    const int64_t up[6] = {0, 1, 2, 0, 2, 3}, down[6] = {0, 2, 1, 0, 3, 2};
+    memcpy(t->triangles, flip ? down : up, sizeof up);
+    t->bvh = NULL;
+    int status = fin_bvh_create(4, t->points, 2, t->triangles, &t->bvh);
+    t->target.bvh = t->bvh;
+    t->target.points = t->points;
+    t->target.triangles = t->triangles;
+    t->target.search_radius = radius;
+    return status;
+}
+
+static const double flat_face[12] = {0, 0, 0, 2.0, 0.1, 0, 2.2, 1.7, 0, -0.1, 1.5, 0};
+
+/* Flat face under a parallel plane at distance 0.7: g = 0.7 everywhere, the
+ * total force is eps g A along +z (closed form). */
+static void test_enforce_parallel_plane(void)
+{
+    plane_target t;
+    TEST_OK(plane_target_create(&t, 0.7, 0.0, 0, 5.0));
+    fin_enforce_point points[4] = {{0}};
+    double f[12];
+    int hits = fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL);
+    TEST_CHECK(hits == 4, "4 hits expected, got %d", hits);
+    double area = 0;
+    for (int q = 0; q < 4; q++) {
+        TEST_CLOSE(points[q].gap, 0.7, 1e-14, 0, "exact plane: gap is the distance (round-off)");
+        area += points[q].weight_area;
+    }
+    /* area of the planar quad by the shoelace formula */
+    double shoelace = 0;
+    for (int a = 0; a < 4; a++) {
+        int b = (a + 1) % 4;
+        shoelace += flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1];
+    }
+    shoelace *= 0.5;
+    TEST_CLOSE(area, shoelace, 1e-13, 0, "2x2 Gauss integrates the bilinear area exactly");
+    double total[3] = {0, 0, 0};
+    for (int a = 0; a < 4; a++)
+        for (int i = 0; i < 3; i++)
+            total[i] += f[3 * a + i];
+    TEST_CLOSE(total[2], 2.0 * 0.7 * shoelace, 1e-12, 0, "eps g A, exact");
+    TEST_CLOSE(total[0], 0.0, 1e-13, 0, "no tangential force");
+    /* a plane below: negative gap, force toward -z (repulsive side works too) */
+    fin_bvh_destroy(&t.bvh);
+    TEST_OK(plane_target_create(&t, -0.4, 0.0, 0, 5.0));
+    fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL);
+    TEST_CLOSE(points[0].gap, -0.4, 1e-14, 0, "target below: negative gap");
+    fin_bvh_destroy(&t.bvh);
+    /* beyond the search radius: nothing */
+    TEST_OK(plane_target_create(&t, 6.0, 0.0, 0, 5.0));
+    hits = fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL);
+    TEST_CHECK(hits == 0 && f[2] == 0.0 && points[0].triangle == -1, "no hit beyond the radius");
+    fin_bvh_destroy(&t.bvh);
+}
+
+/* The target's normal orientation must not matter. */
+static void test_enforce_flipped_target(void)
+{
+    plane_target up, down;
+    TEST_OK(plane_target_create(&up, 0.5, 0.3, 0, 5.0));
+    TEST_OK(plane_target_create(&down, 0.5, 0.3, 1, 5.0));
+    fin_enforce_point p1[4] = {{0}}, p2[4] = {{0}};
+    double f1[12], f2[12], K1[144], K2[144];
+    fin_enforce_face(&up.target, flat_face, 1.5, p1, f1, K1);
+    fin_enforce_face(&down.target, flat_face, 1.5, p2, f2, K2);
+    for (int i = 0; i < 12; i++)
+        TEST_CLOSE(f1[i], f2[i], 1e-13, 1e-13, "same force with flipped target normals (round-off)");
+    for (int i = 0; i < 144; i++)
+        TEST_CLOSE(K1[i], K2[i], 1e-12, 1e-12, "same tangent with flipped target normals");
+    fin_bvh_destroy(&up.bvh);
+    fin_bvh_destroy(&down.bvh);
+}
+
+/* K = df/dx against central differences on a warped face and a tilted target,
+ * with a nonzero multiplier (augmented Lagrangian). */
+static void test_enforce_tangent_fd(void)
+{
+    plane_target t;
+    TEST_OK(plane_target_create(&t, 0.8, 0.25, 0, 10.0));
+    srand(7);
+    for (int trial = 0; trial < 5; trial++) {
+        double x[12];
+        for (int i = 0; i < 12; i++)
+            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
+        fin_enforce_point points[4];
+        for (int q = 0; q < 4; q++) {
+            memset(&points[q], 0, sizeof points[q]);
+            points[q].lambda = 0.01 * (q + 1);
+        }
+        double f[12], K[144];
+        TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
+        const double h = 1e-6;
+        double max_k = 0;
+        for (int i = 0; i < 144; i++)
+            max_k = fmax(max_k, fabs(K[i]));
+        for (int col = 0; col < 12; col++) {
+            double xp[12], xm[12], fp[12], fm[12];
+            memcpy(xp, x, sizeof xp);
+            memcpy(xm, x, sizeof xm);
+            xp[col] += h;
+            xm[col] -= h;
+            fin_enforce_point pp[4], pm[4];
+            memcpy(pp, points, sizeof pp);
+            memcpy(pm, points, sizeof pm);
+            fin_enforce_face(&t.target, xp, 3.0, pp, fp, NULL);
+            fin_enforce_face(&t.target, xm, 3.0, pm, fm, NULL);
+            for (int row = 0; row < 12; row++) {
+                double fd = (fp[row] - fm[row]) / (2 * h);
+                TEST_CLOSE(K[row * 12 + col], fd, 1e-6 * max_k, 0,
+                           "central differences, h = 1e-6: truncation ~1e-12, relative 1e-6 of max |K|");
+            }
+        }
+    }
+    fin_bvh_destroy(&t.bvh);
+}
+
+TEST_MAIN(TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
+          TEST(test_enforce_tangent_fd))
