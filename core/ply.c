@@ -502,6 +502,12 @@ static int skip_element(ply_reader *r, ply_element *e)
     return FIN_OK;
 }
 
+/**
+ * Read a PLY file (ASCII, binary little or big endian).
+ * @param[in]  path  file name (named in every error, with the line or byte offset)
+ * @param[out] out   new validated mesh in LPS; vertex / face properties as arrays
+ * @return FIN_OK, FIN_ERR_IO, FIN_ERR_FORMAT, FIN_ERR_INPUT, FIN_ERR_MEMORY
+ */
 int fin_ply_read(const char *path, fin_mesh **out)
 {
     int status = FIN_OK;

@@ -275,6 +275,12 @@ static int looks_binary(const unsigned char *data, size_t size)
     return 0;
 }
 
+/**
+ * Read an ASCII or binary STL file, merging equal vertices.
+ * @param[in]  path  file name (named in every error, with the line or record)
+ * @param[out] out   new validated triangle (or quad) mesh in LPS; metadata "input_space"
+ * @return FIN_OK, FIN_ERR_IO, FIN_ERR_FORMAT, FIN_ERR_INPUT, FIN_ERR_MEMORY
+ */
 int fin_stl_read(const char *path, fin_mesh **out)
 {
     int status = FIN_OK;
@@ -356,6 +362,12 @@ static void put_float(unsigned char *b, double v)
     put_le32(b, bits);
 }
 
+/**
+ * Write @p mesh as STL (quads split along 0-2), atomically; arrays are not kept.
+ * @param[in] space   FIN_SPACE_RAS negates x and y
+ * @param[in] binary  1 binary (float32), 0 ASCII (%.17g)
+ * @return FIN_OK, FIN_ERR_INPUT (non-finite or beyond float32), FIN_ERR_IO, FIN_ERR_MEMORY
+ */
 int fin_stl_write(const fin_mesh *mesh, const char *path, enum fin_space space, int binary)
 {
     int status = FIN_OK;

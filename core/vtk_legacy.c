@@ -845,6 +845,12 @@ static int read_body(legacy_reader *r)
     return FIN_OK;
 }
 
+/**
+ * Read a legacy .vtk file (POLYDATA or UNSTRUCTURED_GRID, ASCII or binary).
+ * @param[in]  path  file name (named in every error)
+ * @param[out] out   new validated mesh in LPS (NULL on failure); metadata "input_space"
+ * @return FIN_OK, FIN_ERR_IO, FIN_ERR_FORMAT (malformed), FIN_ERR_INPUT (bad values), FIN_ERR_MEMORY
+ */
 int fin_vtk_legacy_read(const char *path, fin_mesh **out)
 {
     int status = FIN_OK;
@@ -964,6 +970,12 @@ static void write_arrays(FILE *stream, const fin_array_list *list, int binary, i
     }
 }
 
+/**
+ * Write @p mesh as legacy VTK 4.2 POLYDATA, atomically (no file on failure).
+ * @param[in] space   FIN_SPACE_RAS negates x, y of points and 3-component real arrays
+ * @param[in] binary  1 for BINARY (big-endian), 0 for ASCII (%.17g)
+ * @return FIN_OK, FIN_ERR_INPUT (non-finite values, too large), FIN_ERR_IO
+ */
 int fin_vtk_legacy_write(const fin_mesh *mesh, const char *path, enum fin_space space, int binary)
 {
     int ras = space == FIN_SPACE_RAS;

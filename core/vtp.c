@@ -1151,6 +1151,12 @@ cleanup:
     return status;
 }
 
+/**
+ * Read a VTK XML PolyData file (every data mode, zlib, UInt32/UInt64 headers).
+ * @param[in]  path  file name (named in every error, with the line and DataArray)
+ * @param[out] out   new validated mesh in LPS (NULL on failure); metadata "input_space"
+ * @return FIN_OK, FIN_ERR_IO, FIN_ERR_FORMAT, FIN_ERR_INPUT, FIN_ERR_MEMORY
+ */
 int fin_vtp_read(const char *path, fin_mesh **out)
 {
     int status = FIN_OK;

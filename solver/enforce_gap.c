@@ -98,6 +98,8 @@ int fin_enforce_face(const fin_enforce_target *target, const double x[12], doubl
         state->gap = gap;
         state->triangle = triangle;
         double traction = state->lambda + penalty * gap; /* MPa, along n */
+        if (target->repulsive_only && traction >= 0.0)
+            continue;
         for (int a = 0; a < 4; a++)
             for (int i = 0; i < 3; i++)
                 f[3 * a + i] += N[a] * traction * m[i];

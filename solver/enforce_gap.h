@@ -39,6 +39,8 @@ typedef struct fin_enforce_target {
     const double *points;      /* target points (3 per point, mm) */
     const int64_t *triangles;  /* 3 ids per triangle, as given to the BVH */
     double search_radius;      /* mm: hits farther along the normal are ignored */
+    int repulsive_only;        /* 1: traction only where lambda + eps g < 0 (the target lies
+                                  behind the face, against n: the paper's tension flag off) */
 } fin_enforce_target;
 
 /** Per Gauss point state (4 per face). */

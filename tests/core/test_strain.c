@@ -188,6 +188,53 @@ static void test_strain_direction_and_single_cell(void)
     TEST_CLOSE(s.E2, 0.0, 1e-13, 0, "triangle E2");
 }
 
+/* Bilinear map of 4 points at (xi, eta) in [-1, 1]^2. */
+static void bilinear(const double *x, double xi, double eta, double *out)
+{
+    double N[4] = {(1 - xi) * (1 - eta) / 4, (1 + xi) * (1 - eta) / 4, (1 + xi) * (1 + eta) / 4,
+                   (1 - xi) * (1 + eta) / 4};
+    for (int k = 0; k < 3; k++)
+        out[k] = N[0] * x[k] + N[1] * x[3 + k] + N[2] * x[6 + k] + N[3] * x[9 + k];
+}
+
+/*
+ * Non-homogeneous deformation of one quad (random current corners, warped):
+ * at a Gauss point, E1 and E2 are the extremes over directions of the strain
+ * (|dx|^2 / |dX|^2 - 1) / 2, with dX, dx from central differences of the
+ * bilinear maps (h = 1e-5: error ~h^2 = 1e-10) and the directions sampled
+ * every 0.05 degree (the extreme of a quadratic form in the angle is missed
+ * by at most ~(E1 - E2) dtheta^2 / 2 ~ 4e-7 (E1 - E2)): tolerance 1e-6.
+ */
+static void test_strain_gauss_points_by_directions(void)
+{
+    for (int trial = 0; trial < 20; trial++) {
+        double X[12] = {0, 0, 0, 2, 0.1, 0, 2.2, 1.7, 0, -0.2, 1.5, 0}, x[12];
+        for (int i = 0; i < 12; i++)
+            x[i] = 1.2 * X[i] + 0.4 * (uniform() - 0.5);
+        double g = 0.57735026918962576, xi = trial % 2 ? g : -g, eta = trial % 4 < 2 ? g : -g;
+        fin_surface_strain s;
+        TEST_OK(fin_strain_at(4, X, x, xi, eta, &s));
+        double best = -INFINITY, worst = INFINITY, h = 1e-5;
+        for (int a = 0; a < 3600; a++) {
+            double th = M_PI * a / 3600, d[2] = {cos(th), sin(th)};
+            double Xp[3], Xm[3], xp[3], xm[3], dX[3], dx[3];
+            bilinear(X, xi + h * d[0], eta + h * d[1], Xp);
+            bilinear(X, xi - h * d[0], eta - h * d[1], Xm);
+            bilinear(x, xi + h * d[0], eta + h * d[1], xp);
+            bilinear(x, xi - h * d[0], eta - h * d[1], xm);
+            for (int k = 0; k < 3; k++)
+                dX[k] = (Xp[k] - Xm[k]) / (2 * h), dx[k] = (xp[k] - xm[k]) / (2 * h);
+            double e = 0.5 * ((dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]) /
+                                  (dX[0] * dX[0] + dX[1] * dX[1] + dX[2] * dX[2]) -
+                              1);
+            best = fmax(best, e);
+            worst = fmin(worst, e);
+        }
+        TEST_CLOSE(s.E1, best, 1e-6, 0, "max over sampled directions (finite differences)");
+        TEST_CLOSE(s.E2, worst, 1e-6, 0, "min over sampled directions (finite differences)");
+    }
+}
+
 static fin_mesh *sphere(double r, int nlat, int nlon)
 {
     fin_mesh *m = NULL;
@@ -356,5 +403,5 @@ static void test_strain_allocation_torture(void)
     TEST_CHECK(succeeded, "completes once allocations succeed");
 }
 
-TEST_MAIN(TEST(test_strain_allocation_torture), TEST(test_strain_homogeneous), TEST(test_strain_direction_and_single_cell),
+TEST_MAIN(TEST(test_strain_allocation_torture), TEST(test_strain_homogeneous), TEST(test_strain_gauss_points_by_directions), TEST(test_strain_direction_and_single_cell),
           TEST(test_strain_inflated_sphere), TEST(test_strain_stretched_cylinder), TEST(test_strain_bad_cells))

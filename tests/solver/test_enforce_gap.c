@@ -33,6 +33,7 @@ static int plane_target_create(plane_target *t, double height, double slope, int
     t->target.points = t->points;
     t->target.triangles = t->triangles;
     t->target.search_radius = radius;
+    t->target.repulsive_only = 0;
     return status;
 }
 
@@ -72,6 +73,16 @@ static void test_enforce_parallel_plane(void)
     TEST_OK(plane_target_create(&t, -0.4, 0.0, 0, 5.0));
     fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL);
     TEST_CLOSE(points[0].gap, -0.4, 1e-14, 0, "target below: negative gap");
+    /* tension off: the target behind the face (g < 0) pushes, the one in front does not pull */
+    t.target.repulsive_only = 1;
+    fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL);
+    TEST_CHECK(f[2] < 0.0, "repulsive only: a target behind the face pushes it back (f_z = %g)", f[2]);
+    fin_bvh_destroy(&t.bvh);
+    TEST_OK(plane_target_create(&t, 0.4, 0.0, 0, 5.0));
+    t.target.repulsive_only = 1;
+    fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL);
+    for (int i = 0; i < 12; i++)
+        TEST_CHECK(f[i] == 0.0, "repulsive only: no attraction toward a target in front");
     fin_bvh_destroy(&t.bvh);
     /* beyond the search radius: nothing */
     TEST_OK(plane_target_create(&t, 6.0, 0.0, 0, 5.0));

@@ -1,0 +1,298 @@
+/* enforcement.c: shape enforcement over a shell model (see enforcement.h).
+ *
+ * Assembly: for every enforced face, the current mid-surface nodes
+ * x = X + u go through the face kernel (enforce_gap.c) with the ramped
+ * penalty; the nodal forces are external loads, so R -= f and K -= df/dx
+ * on the translational equations of the face's nodes.  Faces are processed
+ * in an OpenMP loop with atomic adds (the residual and fin_sparse_add_atomic).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "enforcement.h"
+
+#include "log.h"
+#include "material.h"
+#include "surface_io.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+static int region_listed(const char *list, const char *name)
+{
+    size_t n = strlen(name);
+    const char *p = list;
+    while (p && *p) {
+        while (*p == ' ' || *p == ',')
+            p++;
+        const char *end = p;
+        while (*end && *end != ',')
+            end++;
+        const char *stop = end;
+        while (stop > p && stop[-1] == ' ')
+            stop--;
+        if ((size_t)(stop - p) == n && strncmp(p, name, n) == 0)
+            return 1;
+        p = end;
+    }
+    return 0;
+}
+
+/* Mark faces whose tag array (cell array, or all-points-tagged point array) is set. */
+static int mark_omitted(const fin_mesh *mesh, const char *omit_regions, unsigned char *active)
+{
+    const char *known[] = {"commissure", "coaptation", "belly"};
+    for (size_t k = 0; k < sizeof known / sizeof known[0]; k++) {
+        if (!region_listed(omit_regions, known[k]))
+            continue;
+        const fin_array *cells = fin_mesh_cell_array(mesh, known[k]);
+        if (cells && cells->type == FIN_ARRAY_INT) {
+            for (size_t c = 0; c < mesh->n_cells; c++)
+                if (cells->ints[(size_t)cells->components * c] != 0)
+                    active[c] = 0;
+            continue;
+        }
+        const fin_set *set = fin_mesh_cell_set(mesh, known[k]);
+        if (set) {
+            for (size_t i = 0; i < set->count; i++)
+                active[set->ids[i]] = 0;
+            continue;
+        }
+        fin_warning("[enforce] omit_regions names %s, but the mesh has no cell tag \"%s\": nothing omitted for it",
+                    known[k], known[k]);
+    }
+    return FIN_OK;
+}
+
+int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const char *target_path,
+                           const char *omit_regions, const fin_enforcement_settings *settings,
+                           fin_enforcement **out)
+{
+    int status = FIN_OK;
+    fin_enforcement *e = NULL;
+    *out = NULL;
+    if (!(settings->penalty >= 0.0) || !(settings->penalty_scale > 0.0) ||
+        !(settings->search_radius > 0.0))
+        return fin_error(FIN_ERR_USAGE,
+                         "[enforce] penalty must be >= 0, penalty_scale > 0 and search_radius > 0 "
+                         "(got %g MPa/mm, %g, %g mm)",
+                         settings->penalty, settings->penalty_scale, settings->search_radius);
+    if (mesh->n_cells != model->n_elements)
+        return fin_error(FIN_ERR_INTERNAL, "enforcement: mesh has %zu cells, model %zu elements",
+                         mesh->n_cells, model->n_elements);
+    e = fin_calloc(1, sizeof *e);
+    if (!e)
+        return fin_error(FIN_ERR_MEMORY, "out of memory (enforcement)");
+    FIN_TRY(fin_mesh_read(target_path, &e->target));
+    if (e->target->n_cells == 0) {
+        status = fin_error(FIN_ERR_INPUT, "%s: the target surface has no triangles or quads", target_path);
+        goto cleanup;
+    }
+    FIN_TRY(fin_mesh_triangulate(e->target, &e->triangles, &e->n_triangles, NULL));
+    FIN_TRY(fin_bvh_create(e->target->n_points, e->target->points, e->n_triangles, e->triangles,
+                           &e->bvh));
+    e->query.bvh = e->bvh;
+    e->query.points = e->target->points;
+    e->query.triangles = e->triangles;
+    e->query.search_radius = settings->search_radius;
+    e->query.repulsive_only = !settings->tension;
+    e->n_faces = model->n_elements;
+    e->active = fin_malloc(e->n_faces);
+    e->points = fin_calloc(4 * e->n_faces, sizeof *e->points);
+    if (!e->active || !e->points) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (enforcement state of %zu faces)", e->n_faces);
+        goto cleanup;
+    }
+    memset(e->active, 1, e->n_faces);
+    FIN_TRY(mark_omitted(mesh, omit_regions ? omit_regions : "", e->active));
+    /* automatic penalty E/h from the first section */
+    double youngs = 0.0, poisson = 0.0;
+    fin_material_small_strain(&model->sections[0].material, &youngs, &poisson);
+    double thickness = model->sections[0].shell.thickness;
+    e->penalty_auto = youngs / thickness;
+    e->penalty = settings->penalty > 0.0 ? settings->penalty : settings->penalty_scale * e->penalty_auto;
+    e->ramp = settings->ramp;
+    if (!(e->penalty > 0.0) || !isfinite(e->penalty)) {
+        status = fin_error(FIN_ERR_INPUT, "[enforce] the penalty is %g MPa/mm: it must be positive and finite",
+                           e->penalty);
+        goto cleanup;
+    }
+    *out = e;
+    e = NULL;
+cleanup:
+    fin_enforcement_destroy(&e);
+    return status;
+}
+
+void fin_enforcement_destroy(fin_enforcement **enforcement)
+{
+    if (!enforcement || !*enforcement)
+        return;
+    fin_enforcement *e = *enforcement;
+    fin_bvh_destroy(&e->bvh);
+    fin_free(e->triangles);
+    fin_mesh_destroy(&e->target);
+    fin_free(e->active);
+    fin_free(e->points);
+    fin_free(e);
+    *enforcement = NULL;
+}
+
+int fin_enforcement_assemble(void *enforcement, const fin_model *model, const double *state,
+                             double time, double *R, int tangent)
+{
+    fin_enforcement *e = enforcement;
+    double start = omp_get_wtime();
+    double ramp = e->ramp ? fmin(fmax(time, 0.0), 1.0) : 1.0;
+    double penalty = ramp * e->penalty;
+    long hits = 0, misses = 0;
+    int failed = 0;
+    e->ramp_factor = ramp;
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : hits, misses)
+    for (size_t face = 0; face < e->n_faces; face++) {
+        if (!e->active[face])
+            continue;
+        const int64_t *nodes = model->conn + 4 * face;
+        double x[12], f[12], K[144];
+        int64_t eq[12];
+        for (int a = 0; a < 4; a++)
+            for (int k = 0; k < 3; k++) {
+                size_t node = (size_t)nodes[a];
+                x[3 * a + k] = model->X[3 * node + k] + state[6 * node + (size_t)k];
+                eq[3 * a + k] = model->eq[6 * node + (size_t)k];
+            }
+        fin_enforce_point *points = e->points + 4 * face;
+        int found = fin_enforce_face(&e->query, x, penalty, points, f, tangent ? K : NULL);
+        hits += found;
+        misses += 4 - found;
+        if (found == 0)
+            continue;
+        if (R)
+            for (int i = 0; i < 12; i++)
+                if (eq[i] >= 0) {
+#pragma omp atomic
+                    R[eq[i]] -= f[i];
+                }
+        if (tangent) {
+            for (int i = 0; i < 144; i++)
+                K[i] = -K[i];
+            if (fin_sparse_add_atomic(model->K, 12, eq, K) != FIN_OK) {
+#pragma omp atomic write
+                failed = 1;
+            }
+        }
+    }
+    e->hits = hits;
+    e->misses = misses;
+    e->seconds_search += omp_get_wtime() - start;
+    if (failed)
+        return fin_error(FIN_ERR_INTERNAL, "enforcement: a face's equations are not in the tangent pattern");
+    return FIN_OK;
+}
+
+void fin_enforcement_augment(fin_enforcement *e, double *change)
+{
+    double old_norm2 = 0.0, new_norm2 = 0.0, diff2 = 0.0;
+    for (size_t face = 0; face < e->n_faces; face++) {
+        if (!e->active[face])
+            continue;
+        for (int q = 0; q < 4; q++) {
+            fin_enforce_point *p = &e->points[4 * face + (size_t)q];
+            double w = p->weight_area;
+            double updated = p->triangle >= 0 ? p->lambda + e->penalty * p->gap : 0.0;
+            if (e->query.repulsive_only && updated > 0.0)
+                updated = 0.0;
+            old_norm2 += w * p->lambda * p->lambda;
+            new_norm2 += w * updated * updated;
+            diff2 += w * (updated - p->lambda) * (updated - p->lambda);
+            p->lambda = updated;
+        }
+    }
+    (void)old_norm2;
+    *change = new_norm2 > 0.0 ? sqrt(diff2 / new_norm2) : 0.0;
+}
+
+int fin_enforcement_node_fields(const fin_enforcement *e, const fin_model *model, double *gap,
+                                double *traction, int *omitted)
+{
+    size_t n = model->n_nodes;
+    double *weight = fin_calloc(n, sizeof *weight);
+    int *faces = fin_calloc(n, sizeof *faces), *omitted_faces = fin_calloc(n, sizeof *omitted_faces);
+    if (!weight || !faces || !omitted_faces) {
+        fin_free(weight);
+        fin_free(faces);
+        fin_free(omitted_faces);
+        return fin_error(FIN_ERR_MEMORY, "out of memory (enforcement fields)");
+    }
+    for (size_t i = 0; i < n; i++) {
+        gap[i] = 0.0;
+        traction[i] = 0.0;
+    }
+    /* Gauss point q of the quad is nearest to node q (both ordered around the face). */
+    for (size_t face = 0; face < e->n_faces; face++) {
+        const int64_t *nodes = model->conn + 4 * face;
+        for (int q = 0; q < 4; q++) {
+            size_t node = (size_t)nodes[q];
+            if (q == 3 && nodes[3] == nodes[2])
+                continue; /* degenerate quad: the triangle's third node once */
+            faces[node]++;
+            if (!e->active[face]) {
+                omitted_faces[node]++;
+                continue;
+            }
+            const fin_enforce_point *p = &e->points[4 * face + (size_t)q];
+            if (p->triangle < 0)
+                continue;
+            double t = p->lambda + e->ramp_factor * e->penalty * p->gap;
+            if (e->query.repulsive_only && t > 0.0)
+                t = 0.0;
+            gap[node] += p->weight_area * p->gap;
+            traction[node] += p->weight_area * t;
+            weight[node] += p->weight_area;
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (weight[i] > 0.0) {
+            gap[i] /= weight[i];
+            traction[i] /= weight[i];
+        }
+        if (omitted)
+            omitted[i] = faces[i] > 0 && omitted_faces[i] == faces[i];
+    }
+    fin_free(weight);
+    fin_free(faces);
+    fin_free(omitted_faces);
+    return FIN_OK;
+}
+
+static int compare_doubles(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+void fin_enforcement_gap_stats(const fin_enforcement *e, double *median_abs, double *max_abs)
+{
+    size_t count = 0;
+    double *values = fin_malloc(4 * e->n_faces * sizeof *values);
+    *median_abs = 0.0;
+    *max_abs = 0.0;
+    if (!values)
+        return;
+    for (size_t face = 0; face < e->n_faces; face++) {
+        if (!e->active[face])
+            continue;
+        for (int q = 0; q < 4; q++) {
+            const fin_enforce_point *p = &e->points[4 * face + (size_t)q];
+            if (p->triangle >= 0)
+                values[count++] = fabs(p->gap);
+        }
+    }
+    if (count) {
+        qsort(values, count, sizeof *values, compare_doubles);
+        *median_abs = count % 2 ? values[count / 2] : 0.5 * (values[count / 2 - 1] + values[count / 2]);
+        *max_abs = values[count - 1];
+    }
+    fin_free(values);
+}
