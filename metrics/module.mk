@@ -1,3 +1,3 @@
 # metrics/: finesse-bldm, finesse-strain, finesse-report.
 # A stage is listed here once its <stage>.c exists.
-metrics_STAGES :=
+metrics_STAGES := bldm strain

@@ -1,0 +1,315 @@
+/* bldm.c: finesse-bldm, the fit of a surface to a target surface.
+ *
+ *     finesse-bldm FE TARGET -o OUT.vtkhdf [--json SUMMARY.json]
+ *                  [--region-rule any|all] [-v] [-q] [-h]
+ *
+ * FE and TARGET are any supported surface or mesh files (.vtkhdf/.hdf, .vtk,
+ * .vtp, .stl, .ply).  Both are taken in their current configuration: a file
+ * with a "displacement" point array stands for X + u (a stage result).  For
+ * every FE node the BLDM of the paper's Appendix A (as its text defines it;
+ * the listing's argmax/argmin lines are typos, see bldm_core.h), its forward
+ * and backward parts and the point-to-surface distance to the target are
+ * computed; the target nodes' distances to the FE surface and the symmetric
+ * Hausdorff distance come beside them.
+ *
+ * OUT: the FE surface at its current positions (points = X + u, the
+ * displacement array dropped) with point arrays bldm, d_forward, d_backward,
+ * distance_to_target (mm), the input's arrays and metadata, and this run's
+ * settings, counts and times under metadata "bldm".
+ * SUMMARY (JSON): bldm, d_forward, d_backward and distance (FE nodes to the
+ * target surface, with target_to_fe inside) statistics, hausdorff, per
+ * region statistics under regions.<name>, counts, inputs and times; the
+ * keys are listed in docs/readme/metrics.md.
+ *
+ * Exit status: 0 done, 1 runtime failure, 2 usage.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "bldm_core.h"
+#include "fileio.h"
+#include "log.h"
+#include "mesh.h"
+#include "metrics_common.h"
+#include "stats.h"
+#include "surface_io.h"
+
+#include <omp.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#define PROGRAM "finesse-bldm"
+
+typedef struct bldm_ctrl {
+    const char *fe;     /**< FE surface path */
+    const char *target; /**< target surface path */
+    struct {
+        const char *path;
+    } output;           /**< -o OUT.vtkhdf */
+    struct {
+        const char *path;
+    } json;             /**< --json SUMMARY.json */
+    struct {
+        enum fin_region_rule rule;
+    } region_rule;      /**< --region-rule any|all */
+    int verbosity;
+    int help;
+} bldm_ctrl;
+
+static void usage(FILE *stream)
+{
+    fprintf(stream,
+            "usage: " PROGRAM " FE TARGET -o OUT.vtkhdf [--json SUMMARY.json] [--region-rule any|all]\n"
+            "                    [-v] [-q] [-h]\n"
+            "\n"
+            "Bidirectional local distance measure (BLDM, FINESSE paper Appendix A) of the FE\n"
+            "surface to the target surface, and point-to-surface distances both ways.\n"
+            "  FE, TARGET       .vtkhdf .hdf .vtk .vtp .stl .ply; a \"displacement\" point\n"
+            "                   array means the current configuration X + u is used\n"
+            "  -o OUT           FE surface (current positions) with point arrays bldm,\n"
+            "                   d_forward, d_backward, distance_to_target (mm)\n"
+            "  --json SUMMARY   statistics (median, q25, q75, p95, max, mean) overall and per\n"
+            "                   region (cell tags leaflet, belly, commissure, coaptation)\n"
+            "  --region-rule R  a node is in a region if any (default) or all of its cells are\n"
+            "  -v, --verbose more detail    -q, --quiet  errors only    -h, --help  this text\n"
+            "Exit status: 0 done, 1 failure, 2 usage.\n");
+}
+
+static int parse(int argc, char **argv, bldm_ctrl *ctrl)
+{
+    int errors = 0;
+    const char *positional[2] = {NULL, NULL};
+    int n_positional = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
+            ctrl->help = 1;
+        } else if (strcmp(arg, "-v") == 0 || strcmp(arg, "--verbose") == 0) {
+            ctrl->verbosity = FIN_VERBOSE;
+        } else if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
+            ctrl->verbosity = FIN_QUIET;
+        } else if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+            if (i + 1 < argc)
+                ctrl->output.path = argv[++i];
+            else {
+                fin_error(FIN_ERR_USAGE, "%s: expected a file name", arg);
+                errors++;
+            }
+        } else if (strcmp(arg, "--json") == 0) {
+            if (i + 1 < argc)
+                ctrl->json.path = argv[++i];
+            else {
+                fin_error(FIN_ERR_USAGE, "--json: expected a file name");
+                errors++;
+            }
+        } else if (strcmp(arg, "--region-rule") == 0) {
+            const char *value = i + 1 < argc ? argv[++i] : "";
+            if (strcmp(value, "any") == 0)
+                ctrl->region_rule.rule = FIN_REGION_ANY;
+            else if (strcmp(value, "all") == 0)
+                ctrl->region_rule.rule = FIN_REGION_ALL;
+            else {
+                fin_error(FIN_ERR_USAGE, "--region-rule: expected any or all, got \"%s\"", value);
+                errors++;
+            }
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            fin_error(FIN_ERR_USAGE, "unknown option %s (see " PROGRAM " -h)", arg);
+            errors++;
+        } else if (n_positional < 2) {
+            positional[n_positional++] = arg;
+        } else {
+            fin_error(FIN_ERR_USAGE, "unexpected argument %s: expected FE and TARGET only", arg);
+            errors++;
+        }
+    }
+    if (ctrl->help)
+        return FIN_OK;
+    if (n_positional < 2) {
+        fin_error(FIN_ERR_USAGE, "expected FE and TARGET file names (see " PROGRAM " -h)");
+        errors++;
+    }
+    ctrl->fe = positional[0];
+    ctrl->target = positional[1];
+    if (!ctrl->output.path) {
+        fin_error(FIN_ERR_USAGE, "-o OUT.vtkhdf is required");
+        errors++;
+    } else {
+        const char *ext = fin_path_extension(ctrl->output.path);
+        if (strcmp(ext, ".vtkhdf") != 0 && strcmp(ext, ".hdf") != 0 && strcmp(ext, ".vtk") != 0) {
+            fin_error(FIN_ERR_USAGE, "%s: OUT must be .vtkhdf, .hdf or .vtk (point arrays are needed)",
+                      ctrl->output.path);
+            errors++;
+        }
+    }
+    return errors ? FIN_ERR_USAGE : FIN_OK;
+}
+
+/* Statistics of the FE node quantities over @p select into @p parent. */
+static int add_node_stats(json_t *parent, const fin_bldm_result *r, const unsigned char *select)
+{
+    FIN_CALL(fin_metrics_add_stats(parent, "bldm", r->bldm, r->n_fe, select));
+    FIN_CALL(fin_metrics_add_stats(parent, "d_forward", r->d_forward, r->n_fe, select));
+    FIN_CALL(fin_metrics_add_stats(parent, "d_backward", r->d_backward, r->n_fe, select));
+    FIN_CALL(fin_metrics_add_stats(parent, "distance", r->distance_to_target, r->n_fe, select));
+    return FIN_OK;
+}
+
+static int build_summary(const bldm_ctrl *ctrl, const fin_mesh *fe, const fin_mesh *target,
+                         const fin_bldm_result *r, int fe_moved, int target_moved, json_t **out)
+{
+    int status = FIN_OK;
+    fin_metrics_region *regions = NULL;
+    size_t n_regions = 0;
+    unsigned char *mask = NULL;
+    json_t *s = json_object(), *regs = json_object();
+    if (!s || !regs) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory building the summary");
+        goto cleanup;
+    }
+    FIN_TRY(add_node_stats(s, r, r->fe_used));
+    json_t *distance = json_object_get(s, "distance");
+    FIN_TRY(fin_metrics_add_stats(distance, "target_to_fe", r->distance_to_fe, r->n_target, r->target_used));
+    json_object_set_new(s, "hausdorff", json_real(r->hausdorff));
+    FIN_TRY(fin_metrics_regions(fe, &regions, &n_regions));
+    mask = fin_malloc(fe->n_points ? fe->n_points : 1);
+    if (!mask) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory for region masks");
+        goto cleanup;
+    }
+    for (size_t k = 0; k < n_regions; k++) {
+        fin_metrics_region_nodes(fe, &regions[k], ctrl->region_rule.rule, mask);
+        for (size_t i = 0; i < fe->n_points; i++)
+            mask[i] = (unsigned char)(mask[i] && r->fe_used[i]);
+        json_t *reg = json_object();
+        if (!reg || json_object_set_new(regs, regions[k].name, reg) != 0) {
+            status = fin_error(FIN_ERR_MEMORY, "out of memory building the summary");
+            goto cleanup;
+        }
+        FIN_TRY(add_node_stats(reg, r, mask));
+    }
+    json_object_set_new(s, "regions", regs);
+    regs = NULL;
+    json_object_set_new(s, "region_rule", json_string(ctrl->region_rule.rule == FIN_REGION_ALL ? "all" : "any"));
+    json_object_set_new(s, "counts",
+                        json_pack("{s:I, s:I, s:I, s:I, s:I, s:I, s:I}", "fe_nodes", (json_int_t)fe->n_points,
+                                  "fe_cells", (json_int_t)fe->n_cells, "fe_nodes_used", (json_int_t)r->fe_used_count,
+                                  "target_nodes", (json_int_t)target->n_points, "target_cells",
+                                  (json_int_t)target->n_cells, "target_nodes_used",
+                                  (json_int_t)r->target_used_count, "target_cells_zero_area",
+                                  (json_int_t)r->target_cells_skipped));
+    json_object_set_new(s, "inputs",
+                        json_pack("{s:s, s:s, s:b, s:b}", "fe", ctrl->fe, "target", ctrl->target,
+                                  "fe_displaced", fe_moved, "target_displaced", target_moved));
+    json_object_set_new(s, "output", json_string(ctrl->output.path));
+    *out = s;
+    s = NULL;
+cleanup:
+    json_decref(s);
+    json_decref(regs);
+    fin_free(mask);
+    fin_metrics_regions_free(&regions, n_regions);
+    return status;
+}
+
+static int add_result_arrays(fin_mesh *out, const fin_bldm_result *r)
+{
+    static const char *names[] = {"bldm", "d_forward", "d_backward", "distance_to_target"};
+    const double *values[] = {r->bldm, r->d_forward, r->d_backward, r->distance_to_target};
+    for (int k = 0; k < 4; k++) {
+        fin_array *a;
+        FIN_CALL(fin_mesh_add_point_array(out, names[k], FIN_ARRAY_REAL, 1, &a));
+        memcpy(a->reals, values[k], r->n_fe * sizeof(double));
+    }
+    return FIN_OK;
+}
+
+static int run(const bldm_ctrl *ctrl)
+{
+    int status = FIN_OK;
+    double start = fin_metrics_seconds();
+    fin_mesh *fe = NULL, *target = NULL, *out = NULL;
+    double *fe_x = NULL, *target_x = NULL;
+    fin_bldm_result r;
+    memset(&r, 0, sizeof r);
+    json_t *summary = NULL;
+    fin_atomic_file json_file;
+    memset(&json_file, 0, sizeof json_file);
+    int mesh_written = 0;
+
+    FIN_TRY(fin_mesh_read(ctrl->fe, &fe));
+    FIN_TRY(fin_mesh_read(ctrl->target, &target));
+    double read_s = fin_metrics_seconds() - start;
+    int fe_moved = fin_mesh_point_array(fe, "displacement") != NULL;
+    int target_moved = fin_mesh_point_array(target, "displacement") != NULL;
+    FIN_TRY(fin_mesh_current_points(fe, &fe_x));
+    FIN_TRY(fin_mesh_current_points(target, &target_x));
+    fin_verbose("%s: %zu nodes, %zu cells%s; %s: %zu nodes, %zu cells%s", ctrl->fe, fe->n_points, fe->n_cells,
+                fe_moved ? " (X + displacement)" : "", ctrl->target, target->n_points, target->n_cells,
+                target_moved ? " (X + displacement)" : "");
+    FIN_TRY(fin_bldm_compute(fe, fe_x, ctrl->fe, target, target_x, ctrl->target, &r));
+    if (r.target_cells_skipped)
+        fin_warning("%s: %zu cells of zero area left out", ctrl->target, r.target_cells_skipped);
+    if (r.fe_used_count < fe->n_points)
+        fin_warning("%s: %zu nodes in no cell left out of the statistics", ctrl->fe,
+                    fe->n_points - r.fe_used_count);
+
+    FIN_TRY(fin_mesh_copy(fe, &out));
+    FIN_TRY(fin_mesh_set_points(out, fe->n_points, fe_x));
+    fin_mesh_remove_point_array(out, "displacement");
+    FIN_TRY(add_result_arrays(out, &r));
+    FIN_TRY(build_summary(ctrl, fe, target, &r, fe_moved, target_moved, &summary));
+    double total_s = fin_metrics_seconds() - start;
+    json_t *timing = json_pack("{s:f, s:f, s:f, s:f, s:i}", "read_s", read_s, "compute_s", r.wall_s,
+                               "compute_cpu_s", r.cpu_s, "wall_s", total_s, "threads", omp_get_max_threads());
+    json_object_set_new(summary, "timings", timing);
+    json_t *record = json_deep_copy(summary);
+    json_object_del(record, "regions");
+    FIN_TRY(fin_mesh_set_metadata(out, "bldm", record));
+    if (ctrl->json.path)
+        FIN_TRY(fin_metrics_json_prepare(summary, ctrl->json.path, &json_file));
+    FIN_TRY(fin_mesh_write(out, ctrl->output.path, FIN_SPACE_LPS));
+    mesh_written = 1;
+    if (ctrl->json.path)
+        FIN_TRY(fin_atomic_commit(&json_file));
+    json_t *bldm = json_object_get(summary, "bldm"), *dist = json_object_get(summary, "distance");
+    fin_info("BLDM median %.4g [%.4g-%.4g] mm, max %.4g mm; distance median %.4g mm; Hausdorff %.4g mm "
+             "(%zu x %zu nodes, %.3f s)",
+             json_real_value(json_object_get(bldm, "median")), json_real_value(json_object_get(bldm, "q25")),
+             json_real_value(json_object_get(bldm, "q75")), json_real_value(json_object_get(bldm, "max")),
+             json_real_value(json_object_get(dist, "median")), r.hausdorff, fe->n_points, target->n_points,
+             r.wall_s);
+cleanup:
+    if (status != FIN_OK) {
+        fin_atomic_abort(&json_file);
+        if (mesh_written)
+            unlink(ctrl->output.path);
+    }
+    json_decref(summary);
+    fin_bldm_result_free(&r);
+    fin_free(fe_x);
+    fin_free(target_x);
+    fin_mesh_destroy(&fe);
+    fin_mesh_destroy(&target);
+    fin_mesh_destroy(&out);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    bldm_ctrl ctrl = {0};
+    ctrl.verbosity = FIN_NORMAL;
+    ctrl.region_rule.rule = FIN_REGION_ANY;
+    fin_log_init(PROGRAM);
+    int status = parse(argc, argv, &ctrl);
+    fin_log_set_verbosity(ctrl.verbosity);
+    if (ctrl.help) {
+        usage(stdout);
+        return 0;
+    }
+    if (status != FIN_OK)
+        return 2;
+    status = run(&ctrl);
+    if (status == FIN_ERR_USAGE)
+        return 2;
+    return status == FIN_OK ? 0 : 1;
+}
