@@ -233,6 +233,23 @@ static double box_distance2(const tree_node *node, const double *p)
     return d2;
 }
 
+/*
+ * Nearest-search step at inner @p node: push its children that lie within
+ * squared distance @p limit2 of @p p, the nearer one last (popped first).
+ */
+static void push_children(const tree_node *nodes, const tree_node *node, const double *p, double limit2,
+                          uint32_t *stack, int *top)
+{
+    uint32_t left = (uint32_t)(node - nodes) + 1, right = node->first;
+    double dl = box_distance2(&nodes[left], p), dr = box_distance2(&nodes[right], p);
+    uint32_t near = dl <= dr ? left : right, far = dl <= dr ? right : left;
+    double dfar = dl <= dr ? dr : dl, dnear = dl <= dr ? dl : dr;
+    if (dfar <= limit2 && *top < STACK_SIZE)
+        stack[(*top)++] = far;
+    if (dnear <= limit2 && *top < STACK_SIZE)
+        stack[(*top)++] = near;
+}
+
 /* --- triangle BVH ------------------------------------------------------------ */
 
 static void bvh_gather(fin_bvh *bvh)
@@ -351,14 +368,7 @@ int fin_bvh_nearest_point(const fin_bvh *bvh, const double *p, double max_distan
             }
             continue;
         }
-        uint32_t left = (uint32_t)(node - nodes) + 1, right = node->first;
-        double dl = box_distance2(&nodes[left], p), dr = box_distance2(&nodes[right], p);
-        uint32_t near = dl <= dr ? left : right, far = dl <= dr ? right : left;
-        double dfar = dl <= dr ? dr : dl, dnear = dl <= dr ? dl : dr;
-        if (dfar <= best2 * (1 + PRUNE_SLACK) && top < STACK_SIZE)
-            stack[top++] = far;
-        if (dnear <= best2 * (1 + PRUNE_SLACK) && top < STACK_SIZE)
-            stack[top++] = near;
+        push_children(nodes, node, p, best2 * (1 + PRUNE_SLACK), stack, &top);
     }
     if (best == INT64_MAX)
         return 0;
@@ -601,14 +611,7 @@ int64_t fin_point_tree_nearest(const fin_point_tree *tree_, const double *p, dou
             }
             continue;
         }
-        uint32_t left = (uint32_t)(node - nodes) + 1, right = node->first;
-        double dl = box_distance2(&nodes[left], p), dr = box_distance2(&nodes[right], p);
-        uint32_t near = dl <= dr ? left : right, far = dl <= dr ? right : left;
-        double dfar = dl <= dr ? dr : dl, dnear = dl <= dr ? dl : dr;
-        if (dfar <= best2 * (1 + PRUNE_SLACK) && top < STACK_SIZE)
-            stack[top++] = far;
-        if (dnear <= best2 * (1 + PRUNE_SLACK) && top < STACK_SIZE)
-            stack[top++] = near;
+        push_children(nodes, node, p, best2 * (1 + PRUNE_SLACK), stack, &top);
     }
     if (distance2)
         *distance2 = best2;

@@ -19,6 +19,7 @@
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
+#include "cli.h"
 #include "fileio.h"
 #include "log.h"
 #include "mesh.h"
@@ -82,72 +83,52 @@ static int is_writable_extension(const char *extension)
 /** Parse the command line into @p ctrl; reports every problem, then returns FIN_ERR_USAGE. */
 static int parse(int argc, char **argv, convert_ctrl *ctrl)
 {
-    int errors = 0;
-    const char *positional[2] = {NULL, NULL};
-    int n_positional = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            ctrl->help = 1;
-        } else if (strcmp(arg, "-v") == 0 || strcmp(arg, "--verbose") == 0) {
-            ctrl->verbosity = FIN_VERBOSE;
-        } else if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
-            ctrl->verbosity = FIN_QUIET;
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    for (const char *arg; (arg = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, arg)) {
+            continue;
         } else if (strcmp(arg, "--binary") == 0) {
             ctrl->binary.active = 1;
         } else if (strcmp(arg, "--ascii") == 0) {
             ctrl->ascii.active = 1;
         } else if (strcmp(arg, "--space") == 0 || strncmp(arg, "--space=", 8) == 0) {
-            const char *value = arg[7] == '=' ? arg + 8 : (i + 1 < argc ? argv[++i] : NULL);
+            const char *value = arg[7] == '=' ? arg + 8 : fin_cli_next(&cli);
             if (value && strcmp(value, "LPS") == 0)
                 ctrl->space.space = FIN_SPACE_LPS;
             else if (value && strcmp(value, "RAS") == 0)
                 ctrl->space.space = FIN_SPACE_RAS;
-            else {
-                fin_error(FIN_ERR_USAGE, "--space: expected LPS or RAS, got \"%s\"", value ? value : "");
-                errors++;
-            }
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            fin_error(FIN_ERR_USAGE, "unknown option %s (see " PROGRAM " -h)", arg);
-            errors++;
-        } else if (n_positional < 2) {
-            positional[n_positional++] = arg;
+            else
+                fin_cli_error(&cli, "--space: expected LPS or RAS, got \"%s\"", value ? value : "");
+        } else if (fin_cli_is_option(arg)) {
+            fin_cli_unknown(&cli, arg);
         } else {
-            fin_error(FIN_ERR_USAGE, "unexpected argument %s: expected IN and OUT only", arg);
-            errors++;
+            fin_cli_positional(&cli, arg, 2, "IN and OUT");
         }
     }
+    ctrl->help = cli.help;
+    ctrl->verbosity = cli.verbosity;
     if (ctrl->help)
         return FIN_OK;
-    if (n_positional < 2) {
-        fin_error(FIN_ERR_USAGE, "expected IN and OUT file names (see " PROGRAM " -h)");
-        errors++;
-    } else {
-        ctrl->input = positional[0];
-        ctrl->output = positional[1];
+    if (fin_cli_require_positional(&cli, 2, "IN and OUT file names")) {
+        ctrl->input = cli.positional[0];
+        ctrl->output = cli.positional[1];
         const char *in = fin_path_extension(ctrl->input);
-        if (!is_readable_extension(in)) {
-            fin_error(FIN_ERR_USAGE, "%s: cannot read \"%s\" files (IN: .vtkhdf .hdf .vtk .vtp .stl .ply)",
-                      ctrl->input, in);
-            errors++;
-        }
+        if (!is_readable_extension(in))
+            fin_cli_error(&cli, "%s: cannot read \"%s\" files (IN: .vtkhdf .hdf .vtk .vtp .stl .ply)",
+                          ctrl->input, in);
         const char *out = fin_path_extension(ctrl->output);
         if (!is_writable_extension(out)) {
-            fin_error(FIN_ERR_USAGE, "%s: cannot write \"%s\" files (OUT: .vtkhdf .hdf .vtk .stl)",
-                      ctrl->output, out);
-            errors++;
+            fin_cli_error(&cli, "%s: cannot write \"%s\" files (OUT: .vtkhdf .hdf .vtk .stl)",
+                          ctrl->output, out);
         } else {
-            if (ctrl->binary.active && strcmp(out, ".vtk") != 0) {
-                fin_error(FIN_ERR_USAGE, "--binary applies to .vtk output only");
-                errors++;
-            }
-            if (ctrl->ascii.active && strcmp(out, ".stl") != 0) {
-                fin_error(FIN_ERR_USAGE, "--ascii applies to .stl output only");
-                errors++;
-            }
+            if (ctrl->binary.active && strcmp(out, ".vtk") != 0)
+                fin_cli_error(&cli, "--binary applies to .vtk output only");
+            if (ctrl->ascii.active && strcmp(out, ".stl") != 0)
+                fin_cli_error(&cli, "--ascii applies to .stl output only");
         }
     }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    return fin_cli_status(&cli);
 }
 
 static double seconds_now(void)
@@ -213,8 +194,5 @@ int main(int argc, char **argv)
     }
     if (status != FIN_OK)
         return 2;
-    status = run(&ctrl);
-    if (status == FIN_ERR_USAGE)
-        return 2;
-    return status == FIN_OK ? 0 : 1;
+    return fin_cli_exit_code(run(&ctrl));
 }

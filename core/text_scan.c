@@ -120,13 +120,21 @@ const char *fin_scan_here(const fin_scan *scan, char *buffer, size_t size)
     return buffer;
 }
 
-int fin_parse_double(const char *text, size_t length, double *value)
+/* @p text[0, length) NUL-terminated in @p buffer; 0 when it is empty or does not fit. */
+static int copy_token(const char *text, size_t length, char *buffer, size_t size)
 {
-    char buffer[80];
-    if (length == 0 || length >= sizeof buffer)
+    if (length == 0 || length >= size)
         return 0;
     memcpy(buffer, text, length);
     buffer[length] = '\0';
+    return 1;
+}
+
+int fin_parse_double(const char *text, size_t length, double *value)
+{
+    char buffer[80];
+    if (!copy_token(text, length, buffer, sizeof buffer))
+        return 0;
     char *end;
     *value = strtod(buffer, &end);
     return end == buffer + length;
@@ -135,10 +143,8 @@ int fin_parse_double(const char *text, size_t length, double *value)
 int fin_parse_int64(const char *text, size_t length, int64_t *value)
 {
     char buffer[32];
-    if (length == 0 || length >= sizeof buffer)
+    if (!copy_token(text, length, buffer, sizeof buffer))
         return 0;
-    memcpy(buffer, text, length);
-    buffer[length] = '\0';
     char *end;
     long long parsed = strtoll(buffer, &end, 10);
     if (end != buffer + length || parsed == LLONG_MAX || parsed == LLONG_MIN)

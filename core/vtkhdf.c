@@ -190,6 +190,26 @@ static int check_link_name(const char *name, const char *kind, const char *path)
     return FIN_OK;
 }
 
+/** Negate x and y of @p n 3-vectors in place (LPS <-> RAS). */
+static void negate_xy(double *xyz, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        xyz[3 * i] = -xyz[3 * i];
+        xyz[3 * i + 1] = -xyz[3 * i + 1];
+    }
+}
+
+/** A copy of @p n 3-vectors in the other frame (x, y negated); NULL when out of memory. */
+static double *ras_copy(const double *xyz, size_t n)
+{
+    double *copy = fin_malloc(3 * n * sizeof *copy);
+    if (copy && n) {
+        memcpy(copy, xyz, 3 * n * sizeof *copy);
+        negate_xy(copy, n);
+    }
+    return copy;
+}
+
 /** Write one point or cell array; vectors are converted to RAS when asked. */
 static int write_array(hid_t group, const fin_array *array, enum fin_space space, const char *path,
                        const char *group_name)
@@ -205,16 +225,11 @@ static int write_array(hid_t group, const fin_array *array, enum fin_space space
     } else {
         const double *values = array->reals;
         if (space == FIN_SPACE_RAS && is_vector_array(array)) {
-            converted = fin_malloc(3 * array->tuples * sizeof *converted);
+            converted = ras_copy(array->reals, array->tuples);
             if (!converted) {
                 status = fin_error(FIN_ERR_MEMORY, "%s: out of memory converting array %s", path,
                                    array->name);
                 goto cleanup;
-            }
-            for (size_t i = 0; i < array->tuples; i++) {
-                converted[3 * i] = -array->reals[3 * i];
-                converted[3 * i + 1] = -array->reals[3 * i + 1];
-                converted[3 * i + 2] = array->reals[3 * i + 2];
             }
             values = converted;
         }
@@ -271,15 +286,10 @@ static int write_contents(hid_t file, const fin_mesh *mesh, enum fin_space space
 
     const double *xyz = mesh->points;
     if (space == FIN_SPACE_RAS) {
-        points = fin_malloc(3 * mesh->n_points * sizeof *points);
+        points = ras_copy(mesh->points, mesh->n_points);
         if (!points) {
             status = fin_error(FIN_ERR_MEMORY, "%s: out of memory for %zu points", path, mesh->n_points);
             goto cleanup;
-        }
-        for (size_t p = 0; p < mesh->n_points; p++) {
-            points[3 * p] = -mesh->points[3 * p];
-            points[3 * p + 1] = -mesh->points[3 * p + 1];
-            points[3 * p + 2] = mesh->points[3 * p + 2];
         }
         xyz = points;
     }
@@ -935,20 +945,13 @@ static int read_field_data(hid_t root, const char *path, fin_mesh *mesh)
 /** Negate x and y of the points and of every 3-component real array (RAS <-> LPS). */
 static void flip_xy(fin_mesh *mesh)
 {
-    for (size_t p = 0; p < mesh->n_points; p++) {
-        mesh->points[3 * p] = -mesh->points[3 * p];
-        mesh->points[3 * p + 1] = -mesh->points[3 * p + 1];
-    }
+    negate_xy(mesh->points, mesh->n_points);
     fin_array_list *lists[2] = {&mesh->point_data, &mesh->cell_data};
     for (int l = 0; l < 2; l++)
         for (size_t i = 0; i < lists[l]->count; i++) {
             fin_array *array = lists[l]->items[i];
-            if (!is_vector_array(array))
-                continue;
-            for (size_t t = 0; t < array->tuples; t++) {
-                array->reals[3 * t] = -array->reals[3 * t];
-                array->reals[3 * t + 1] = -array->reals[3 * t + 1];
-            }
+            if (is_vector_array(array))
+                negate_xy(array->reals, array->tuples);
         }
 }
 

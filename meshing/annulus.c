@@ -25,6 +25,7 @@
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #include "annulus_map.h"
+#include "cli.h"
 #include "config.h"
 #include "inputs.h"
 #include "lofting.h"
@@ -73,9 +74,10 @@ static void usage(FILE *stream)
 
 static int parse(int argc, char **argv, annulus_ctrl *c)
 {
-    int errors = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    const char *value;
+    for (const char *a; (a = fin_cli_next(&cli));) {
         const char **slot = !strcmp(a, "--mesh")                   ? &c->mesh
                             : !strcmp(a, "-o")                     ? &c->output
                             : !strcmp(a, "-c")                     ? &c->config
@@ -84,34 +86,19 @@ static int parse(int argc, char **argv, annulus_ctrl *c)
                             : !strcmp(a, "--commissures")          ? &c->commissures
                             : !strcmp(a, "--systolic-commissures") ? &c->systolic_commissures
                                                                    : NULL;
-        if ((slot || !strcmp(a, "--set")) && i + 1 >= argc) {
-            fin_error(FIN_ERR_USAGE, "%s needs a value", a);
-            errors++;
-        } else if (slot)
-            *slot = argv[++i];
+        if (slot)
+            fin_cli_value(&cli, slot, " needs a value");
         else if (!strcmp(a, "--set")) {
-            if (c->n_sets >= MAX_SETS) {
-                fin_error(FIN_ERR_USAGE, "too many --set options");
-                errors++;
-                i++;
-            } else
-                c->sets[c->n_sets++] = argv[++i];
-        } else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
-            c->help = 1;
-        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
-            c->verbosity = FIN_VERBOSE;
-        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
-            c->verbosity = FIN_QUIET;
-        else {
-            fin_error(FIN_ERR_USAGE, "unknown argument '%s' (see --help)", a);
-            errors++;
-        }
+            if (fin_cli_value(&cli, &value, " needs a value") && !fin_cli_add_set(c->sets, &c->n_sets, MAX_SETS, value))
+                fin_cli_error(&cli, "too many --set options");
+        } else if (!fin_cli_standard(&cli, a))
+            fin_cli_error(&cli, "unknown argument '%s' (see --help)", a);
     }
-    if (!c->help && (!c->mesh || !c->output)) {
-        fin_error(FIN_ERR_USAGE, "--mesh and -o are required");
-        errors++;
-    }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    c->help = cli.help;
+    c->verbosity = cli.verbosity;
+    if (!c->help && (!c->mesh || !c->output))
+        fin_cli_error(&cli, "--mesh and -o are required");
+    return fin_cli_status(&cli);
 }
 
 /* A file from the option, else from the config key; NULL if neither. */
@@ -299,6 +286,5 @@ int main(int argc, char **argv)
         return 0;
     }
     fin_log_set_verbosity(ctrl.verbosity);
-    int status = run(&ctrl);
-    return status == FIN_OK ? 0 : status == FIN_ERR_USAGE ? 2 : 1;
+    return fin_cli_exit_code(run(&ctrl));
 }

@@ -28,6 +28,7 @@
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #include "bvh.h"
+#include "cli.h"
 #include "config.h"
 #include "inputs.h"
 #include "lofting.h"
@@ -82,58 +83,43 @@ static void usage(FILE *stream)
 
 static int parse(int argc, char **argv, loft_ctrl *ctrl)
 {
-    int errors = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int needs_value = !strcmp(a, "-o") || !strcmp(a, "-c") || !strcmp(a, "--set") ||
-                          !strcmp(a, "--annulus") || !strcmp(a, "--free-edge") ||
-                          !strcmp(a, "--commissures") || !strcmp(a, "--import") ||
-                          !strcmp(a, "--medial") || !strcmp(a, "--element-size");
-        if (needs_value && i + 1 >= argc) {
-            fin_error(FIN_ERR_USAGE, "%s needs a value", a);
-            errors++;
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    const char *value = NULL;
+    for (const char *a; (a = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, a))
             continue;
-        }
-        if (!strcmp(a, "-h") || !strcmp(a, "--help"))
-            ctrl->help = 1;
-        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
-            ctrl->verbosity = FIN_VERBOSE;
-        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
-            ctrl->verbosity = FIN_QUIET;
         else if (!strcmp(a, "-o"))
-            ctrl->output = argv[++i];
+            fin_cli_value(&cli, &ctrl->output, " needs a value");
         else if (!strcmp(a, "-c"))
-            ctrl->config = argv[++i];
+            fin_cli_value(&cli, &ctrl->config, " needs a value");
         else if (!strcmp(a, "--set") || !strcmp(a, "--element-size")) {
-            const char *value = argv[++i];
-            if (ctrl->n_sets >= MAX_SETS) {
-                fin_error(FIN_ERR_USAGE, "too many --set options");
-                errors++;
-            } else if (!strcmp(a, "--element-size")) {
+            if (!fin_cli_value(&cli, &value, " needs a value"))
+                continue;
+            if (!strcmp(a, "--element-size")) {
                 snprintf(ctrl->size_set, sizeof ctrl->size_set, "mesh.element_size=%s", value);
-                ctrl->sets[ctrl->n_sets++] = ctrl->size_set;
-            } else
-                ctrl->sets[ctrl->n_sets++] = value;
+                value = ctrl->size_set;
+            }
+            if (!fin_cli_add_set(ctrl->sets, &ctrl->n_sets, MAX_SETS, value))
+                fin_cli_error(&cli, "too many --set options");
         } else if (!strcmp(a, "--annulus") || !strcmp(a, "--free-edge") || !strcmp(a, "--commissures")) {
             fin_file_list *list = !strcmp(a, "--annulus")     ? &ctrl->annulus
                                   : !strcmp(a, "--free-edge") ? &ctrl->free_edge
                                                               : &ctrl->commissures;
-            if (fin_file_list_add(list, argv[++i]) != FIN_OK)
-                errors++;
+            if (fin_cli_value(&cli, &value, " needs a value") && fin_file_list_add(list, value) != FIN_OK)
+                cli.errors++; /* reported by fin_file_list_add */
         } else if (!strcmp(a, "--import"))
-            ctrl->import = argv[++i];
+            fin_cli_value(&cli, &ctrl->import, " needs a value");
         else if (!strcmp(a, "--medial"))
-            ctrl->medial = argv[++i];
-        else {
-            fin_error(FIN_ERR_USAGE, "unknown argument '%s' (see --help)", a);
-            errors++;
-        }
+            fin_cli_value(&cli, &ctrl->medial, " needs a value");
+        else
+            fin_cli_error(&cli, "unknown argument '%s' (see --help)", a);
     }
-    if (!ctrl->help && !ctrl->output) {
-        fin_error(FIN_ERR_USAGE, "no output file (-o MESH.vtkhdf)");
-        errors++;
-    }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    ctrl->help = cli.help;
+    ctrl->verbosity = cli.verbosity;
+    if (!ctrl->help && !ctrl->output)
+        fin_cli_error(&cli, "no output file (-o MESH.vtkhdf)");
+    return fin_cli_status(&cli);
 }
 
 static int settings_from_config(const fin_config *cfg, fin_loft_settings *s)
@@ -406,8 +392,7 @@ int main(int argc, char **argv)
         code = 0;
     } else {
         fin_log_set_verbosity(ctrl.verbosity);
-        int status = run(&ctrl);
-        code = status == FIN_OK ? 0 : status == FIN_ERR_USAGE ? 2 : 1;
+        code = fin_cli_exit_code(run(&ctrl));
     }
     fin_file_list_clear(&ctrl.annulus);
     fin_file_list_clear(&ctrl.free_edge);

@@ -19,6 +19,7 @@
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
+#include "cli.h"
 #include "config.h"
 #include "fileio.h"
 #include "inputs.h"
@@ -63,51 +64,36 @@ static void usage(FILE *stream)
 
 static int parse(int argc, char **argv, synth_ctrl *ctrl)
 {
-    int errors = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        if (!strcmp(a, "-h") || !strcmp(a, "--help"))
-            ctrl->help = 1;
-        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
-            ctrl->verbosity = FIN_VERBOSE;
-        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
-            ctrl->verbosity = FIN_QUIET;
-        else if ((!strcmp(a, "-o") || !strcmp(a, "-c") || !strcmp(a, "--set")) && i + 1 >= argc) {
-            fin_error(FIN_ERR_USAGE, "%s needs a value", a);
-            errors++;
-        } else if (!strcmp(a, "-o"))
-            ctrl->output = argv[++i];
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    const char *value;
+    for (const char *a; (a = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, a))
+            continue;
+        else if (!strcmp(a, "-o"))
+            fin_cli_value(&cli, &ctrl->output, " needs a value");
         else if (!strcmp(a, "-c"))
-            ctrl->config = argv[++i];
+            fin_cli_value(&cli, &ctrl->config, " needs a value");
         else if (!strcmp(a, "--set")) {
-            if (ctrl->n_sets >= MAX_SETS) {
-                fin_error(FIN_ERR_USAGE, "too many --set options (at most %d)", MAX_SETS);
-                errors++;
-                i++;
-            } else
-                ctrl->sets[ctrl->n_sets++] = argv[++i];
+            if (fin_cli_value(&cli, &value, " needs a value") &&
+                !fin_cli_add_set(ctrl->sets, &ctrl->n_sets, MAX_SETS, value))
+                fin_cli_error(&cli, "too many --set options (at most %d)", MAX_SETS);
         } else if (!strcmp(a, "tc1") || !strcmp(a, "tc2") || !strcmp(a, "tc3")) {
-            if (ctrl->test_case) {
-                fin_error(FIN_ERR_USAGE, "more than one test case given");
-                errors++;
-            }
+            if (ctrl->test_case)
+                fin_cli_error(&cli, "more than one test case given");
             ctrl->test_case = a[2] - '0';
-        } else {
-            fin_error(FIN_ERR_USAGE, "unknown argument '%s' (see --help)", a);
-            errors++;
-        }
+        } else
+            fin_cli_error(&cli, "unknown argument '%s' (see --help)", a);
     }
+    ctrl->help = cli.help;
+    ctrl->verbosity = cli.verbosity;
     if (!ctrl->help) {
-        if (!ctrl->test_case) {
-            fin_error(FIN_ERR_USAGE, "which test case? give tc1, tc2 or tc3");
-            errors++;
-        }
-        if (!ctrl->output) {
-            fin_error(FIN_ERR_USAGE, "no output folder (-o CASE_DIR)");
-            errors++;
-        }
+        if (!ctrl->test_case)
+            fin_cli_error(&cli, "which test case? give tc1, tc2 or tc3");
+        if (!ctrl->output)
+            fin_cli_error(&cli, "no output folder (-o CASE_DIR)");
     }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    return fin_cli_status(&cli);
 }
 
 /* Parameters: the case's built-in defaults, overridden by what the config sets. */
@@ -228,6 +214,15 @@ static int remember(written_list *w, char *path)
     return FIN_OK;
 }
 
+/* Commit @p f and keep its path in @p w, which takes *path over (*path = NULL). */
+static int commit_case_file(fin_atomic_file *f, char **path, written_list *w)
+{
+    FIN_CALL(fin_atomic_commit(f));
+    char *kept = *path;
+    *path = NULL;
+    return remember(w, kept);
+}
+
 static int write_markup(const char *folder, const char *name, enum fin_markup_type type,
                         const char *markup_name, size_t n, const double *points,
                         const char *const *labels, written_list *w)
@@ -259,9 +254,7 @@ static int write_json(const char *folder, const char *name, json_t *root, writte
     if (json_dumpf(root, f.stream, JSON_INDENT(2) | JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17)) != 0 ||
         fputc('\n', f.stream) == EOF)
         FIN_TRY(fin_error(FIN_ERR_IO, "%s: write failed", path));
-    FIN_TRY(fin_atomic_commit(&f));
-    status = remember(w, path);
-    path = NULL;
+    FIN_TRY(commit_case_file(&f, &path, w));
 cleanup:
     if (status != FIN_OK)
         fin_atomic_abort(&f);
@@ -289,9 +282,7 @@ static int write_case_ini(const char *folder, const synth_ctrl *ctrl, const fin_
                 ctrl->test_case, ctrl->config ? " from " : "", ctrl->config ? ctrl->config : "");
         fin_config_write(cfg, f.stream, 1);
     }
-    FIN_TRY(fin_atomic_commit(&f));
-    status = remember(w, path);
-    path = NULL;
+    FIN_TRY(commit_case_file(&f, &path, w));
 cleanup:
     if (status != FIN_OK)
         fin_atomic_abort(&f);
@@ -416,8 +407,5 @@ int main(int argc, char **argv)
         return 0;
     }
     fin_log_set_verbosity(ctrl.verbosity);
-    int status = run(&ctrl);
-    if (status == FIN_ERR_USAGE)
-        return 2;
-    return status == FIN_OK ? 0 : 1;
+    return fin_cli_exit_code(run(&ctrl));
 }

@@ -17,6 +17,7 @@
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
+#include "cli.h"
 #include "inputs.h"
 #include "log.h"
 #include "mesh.h"
@@ -57,40 +58,35 @@ static void usage(FILE *stream)
 
 static int parse(int argc, char **argv, target_ctrl *c)
 {
-    int errors = 0;
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
     c->settings.seed = 1;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int needs = !strcmp(a, "-o") || !strcmp(a, "--noise") || !strcmp(a, "--seed") || !strcmp(a, "--remove");
-        if (needs && i + 1 >= argc) {
-            fin_error(FIN_ERR_USAGE, "%s needs a value", a);
-            errors++;
-            continue;
-        }
+    const char *v = NULL;
+    for (const char *a; (a = fin_cli_next(&cli));) {
         if (!strcmp(a, "-o"))
-            c->output = argv[++i];
+            fin_cli_value(&cli, &c->output, " needs a value");
         else if (!strcmp(a, "--remesh"))
             c->settings.remesh = 1;
         else if (!strcmp(a, "--noise")) {
+            if (!fin_cli_value(&cli, &v, " needs a value"))
+                continue;
             char *end = NULL;
-            const char *v = argv[++i];
             c->settings.noise_sigma = strtod(v, &end);
             if (end && (!strcmp(end, "mm") || !strcmp(end, " mm")))
                 end += strlen(end);
-            if (!end || *end || !(c->settings.noise_sigma >= 0) || !isfinite(c->settings.noise_sigma)) {
-                fin_error(FIN_ERR_USAGE, "--noise: '%s' is not a length >= 0 in mm", v);
-                errors++;
-            }
+            if (!end || *end || !(c->settings.noise_sigma >= 0) || !isfinite(c->settings.noise_sigma))
+                fin_cli_error(&cli, "--noise: '%s' is not a length >= 0 in mm", v);
         } else if (!strcmp(a, "--seed")) {
+            if (!fin_cli_value(&cli, &v, " needs a value"))
+                continue;
             char *end = NULL;
-            const char *v = argv[++i];
             c->settings.seed = strtoul(v, &end, 10);
-            if (!end || *end) {
-                fin_error(FIN_ERR_USAGE, "--seed: '%s' is not a whole number", v);
-                errors++;
-            }
+            if (!end || *end)
+                fin_cli_error(&cli, "--seed: '%s' is not a whole number", v);
         } else if (!strcmp(a, "--remove")) {
-            snprintf(c->remove_text, sizeof c->remove_text, "%s", argv[++i]);
+            if (!fin_cli_value(&cli, &v, " needs a value"))
+                continue;
+            snprintf(c->remove_text, sizeof c->remove_text, "%s", v);
             char *save = NULL;
             for (char *tok = strtok_r(c->remove_text, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
                 while (*tok == ' ')
@@ -98,33 +94,25 @@ static int parse(int argc, char **argv, target_ctrl *c)
                 if (!*tok)
                     continue;
                 if (c->settings.n_remove >= FIN_TARGET_MAX_REMOVE) {
-                    fin_error(FIN_ERR_USAGE, "--remove: at most %d tags", FIN_TARGET_MAX_REMOVE);
-                    errors++;
+                    fin_cli_error(&cli, "--remove: at most %d tags", FIN_TARGET_MAX_REMOVE);
                     break;
                 }
                 c->settings.remove[c->settings.n_remove++] = tok;
             }
-        } else if (!strcmp(a, "-h") || !strcmp(a, "--help"))
-            c->help = 1;
-        else if (!strcmp(a, "-v") || !strcmp(a, "--verbose"))
-            c->verbosity = FIN_VERBOSE;
-        else if (!strcmp(a, "-q") || !strcmp(a, "--quiet"))
-            c->verbosity = FIN_QUIET;
-        else if (a[0] == '-') {
-            fin_error(FIN_ERR_USAGE, "unknown option '%s' (see --help)", a);
-            errors++;
-        } else if (!c->input)
+        } else if (fin_cli_standard(&cli, a))
+            continue;
+        else if (a[0] == '-')
+            fin_cli_error(&cli, "unknown option '%s' (see --help)", a);
+        else if (!c->input)
             c->input = a;
-        else {
-            fin_error(FIN_ERR_USAGE, "more than one input file ('%s')", a);
-            errors++;
-        }
+        else
+            fin_cli_error(&cli, "more than one input file ('%s')", a);
     }
-    if (!c->help && (!c->input || !c->output)) {
-        fin_error(FIN_ERR_USAGE, "need FORWARD and -o TARGET");
-        errors++;
-    }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    c->help = cli.help;
+    c->verbosity = cli.verbosity;
+    if (!c->help && (!c->input || !c->output))
+        fin_cli_error(&cli, "need FORWARD and -o TARGET");
+    return fin_cli_status(&cli);
 }
 
 static int run(const target_ctrl *ctrl)
@@ -170,6 +158,5 @@ int main(int argc, char **argv)
         return 0;
     }
     fin_log_set_verbosity(ctrl.verbosity);
-    int status = run(&ctrl);
-    return status == FIN_OK ? 0 : status == FIN_ERR_USAGE ? 2 : 1;
+    return fin_cli_exit_code(run(&ctrl));
 }

@@ -26,6 +26,7 @@
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #include "bldm_core.h"
+#include "cli.h"
 #include "fileio.h"
 #include "log.h"
 #include "mesh.h"
@@ -36,7 +37,6 @@
 #include <omp.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
 #define PROGRAM "finesse-bldm"
 
@@ -77,71 +77,26 @@ static void usage(FILE *stream)
 
 static int parse(int argc, char **argv, bldm_ctrl *ctrl)
 {
-    int errors = 0;
-    const char *positional[2] = {NULL, NULL};
-    int n_positional = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0) {
-            ctrl->help = 1;
-        } else if (strcmp(arg, "-v") == 0 || strcmp(arg, "--verbose") == 0) {
-            ctrl->verbosity = FIN_VERBOSE;
-        } else if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0) {
-            ctrl->verbosity = FIN_QUIET;
-        } else if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (i + 1 < argc)
-                ctrl->output.path = argv[++i];
-            else {
-                fin_error(FIN_ERR_USAGE, "%s: expected a file name", arg);
-                errors++;
-            }
-        } else if (strcmp(arg, "--json") == 0) {
-            if (i + 1 < argc)
-                ctrl->json.path = argv[++i];
-            else {
-                fin_error(FIN_ERR_USAGE, "--json: expected a file name");
-                errors++;
-            }
-        } else if (strcmp(arg, "--region-rule") == 0) {
-            const char *value = i + 1 < argc ? argv[++i] : "";
-            if (strcmp(value, "any") == 0)
-                ctrl->region_rule.rule = FIN_REGION_ANY;
-            else if (strcmp(value, "all") == 0)
-                ctrl->region_rule.rule = FIN_REGION_ALL;
-            else {
-                fin_error(FIN_ERR_USAGE, "--region-rule: expected any or all, got \"%s\"", value);
-                errors++;
-            }
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            fin_error(FIN_ERR_USAGE, "unknown option %s (see " PROGRAM " -h)", arg);
-            errors++;
-        } else if (n_positional < 2) {
-            positional[n_positional++] = arg;
-        } else {
-            fin_error(FIN_ERR_USAGE, "unexpected argument %s: expected FE and TARGET only", arg);
-            errors++;
-        }
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    for (const char *arg; (arg = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, arg) ||
+            fin_metrics_option(&cli, arg, &ctrl->output.path, &ctrl->json.path, &ctrl->region_rule.rule))
+            continue;
+        else if (fin_cli_is_option(arg))
+            fin_cli_unknown(&cli, arg);
+        else
+            fin_cli_positional(&cli, arg, 2, "FE and TARGET");
     }
+    ctrl->help = cli.help;
+    ctrl->verbosity = cli.verbosity;
     if (ctrl->help)
         return FIN_OK;
-    if (n_positional < 2) {
-        fin_error(FIN_ERR_USAGE, "expected FE and TARGET file names (see " PROGRAM " -h)");
-        errors++;
-    }
-    ctrl->fe = positional[0];
-    ctrl->target = positional[1];
-    if (!ctrl->output.path) {
-        fin_error(FIN_ERR_USAGE, "-o OUT.vtkhdf is required");
-        errors++;
-    } else {
-        const char *ext = fin_path_extension(ctrl->output.path);
-        if (strcmp(ext, ".vtkhdf") != 0 && strcmp(ext, ".hdf") != 0 && strcmp(ext, ".vtk") != 0) {
-            fin_error(FIN_ERR_USAGE, "%s: OUT must be .vtkhdf, .hdf or .vtk (point arrays are needed)",
-                      ctrl->output.path);
-            errors++;
-        }
-    }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    fin_cli_require_positional(&cli, 2, "FE and TARGET file names");
+    ctrl->fe = cli.positional[0];
+    ctrl->target = cli.positional[1];
+    fin_metrics_check_output(&cli, ctrl->output.path, "point arrays are needed");
+    return fin_cli_status(&cli);
 }
 
 /* Statistics of the FE node quantities over @p select into @p parent. */
@@ -189,7 +144,7 @@ static int build_summary(const bldm_ctrl *ctrl, const fin_mesh *fe, const fin_me
     }
     json_object_set_new(s, "regions", regs);
     regs = NULL;
-    json_object_set_new(s, "region_rule", json_string(ctrl->region_rule.rule == FIN_REGION_ALL ? "all" : "any"));
+    json_object_set_new(s, "region_rule", json_string(fin_metrics_region_rule_name(ctrl->region_rule.rule)));
     json_object_set_new(s, "counts",
                         json_pack("{s:I, s:I, s:I, s:I, s:I, s:I, s:I}", "fe_nodes", (json_int_t)fe->n_points,
                                   "fe_cells", (json_int_t)fe->n_cells, "fe_nodes_used", (json_int_t)r->fe_used_count,
@@ -232,9 +187,6 @@ static int run(const bldm_ctrl *ctrl)
     fin_bldm_result r;
     memset(&r, 0, sizeof r);
     json_t *summary = NULL;
-    fin_atomic_file json_file;
-    memset(&json_file, 0, sizeof json_file);
-    int mesh_written = 0;
 
     FIN_TRY(fin_mesh_read(ctrl->fe, &fe));
     FIN_TRY(fin_mesh_read(ctrl->target, &target));
@@ -262,15 +214,8 @@ static int run(const bldm_ctrl *ctrl)
     json_t *timing = json_pack("{s:f, s:f, s:f, s:f, s:i}", "read_s", read_s, "compute_s", r.wall_s,
                                "compute_cpu_s", r.cpu_s, "wall_s", total_s, "threads", omp_get_max_threads());
     json_object_set_new(summary, "timings", timing);
-    json_t *record = json_deep_copy(summary);
-    json_object_del(record, "regions");
-    FIN_TRY(fin_mesh_set_metadata(out, "bldm", record));
-    if (ctrl->json.path)
-        FIN_TRY(fin_metrics_json_prepare(summary, ctrl->json.path, &json_file));
-    FIN_TRY(fin_mesh_write(out, ctrl->output.path, FIN_SPACE_LPS));
-    mesh_written = 1;
-    if (ctrl->json.path)
-        FIN_TRY(fin_atomic_commit(&json_file));
+    static const char *const omit[] = {"regions", NULL};
+    FIN_TRY(fin_metrics_write(out, "bldm", summary, omit, ctrl->output.path, ctrl->json.path));
     json_t *bldm = json_object_get(summary, "bldm"), *dist = json_object_get(summary, "distance");
     fin_info("BLDM median %.4g [%.4g-%.4g] mm, max %.4g mm; distance median %.4g mm; Hausdorff %.4g mm "
              "(%zu x %zu nodes, %.3f s)",
@@ -279,11 +224,6 @@ static int run(const bldm_ctrl *ctrl)
              json_real_value(json_object_get(dist, "median")), r.hausdorff, fe->n_points, target->n_points,
              r.wall_s);
 cleanup:
-    if (status != FIN_OK) {
-        fin_atomic_abort(&json_file);
-        if (mesh_written)
-            unlink(ctrl->output.path);
-    }
     json_decref(summary);
     fin_bldm_result_free(&r);
     fin_free(fe_x);
@@ -308,8 +248,5 @@ int main(int argc, char **argv)
     }
     if (status != FIN_OK)
         return 2;
-    status = run(&ctrl);
-    if (status == FIN_ERR_USAGE)
-        return 2;
-    return status == FIN_OK ? 0 : 1;
+    return fin_cli_exit_code(run(&ctrl));
 }

@@ -1,15 +1,18 @@
-/* metrics_common.c: clocks, region lists and JSON summaries for the metric
- * stages (metrics_common.h).
+/* metrics_common.c: clocks, region lists, JSON summaries, the shared
+ * options and the all-or-nothing output writing of the metric stages
+ * (metrics_common.h).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #include "metrics_common.h"
 
 #include "log.h"
+#include "surface_io.h"
 
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 double fin_metrics_seconds(void)
 {
@@ -175,4 +178,73 @@ int fin_metrics_add_stats(json_t *parent, const char *key, const double *values,
     if (!j || json_object_set_new(parent, key, j) != 0)
         return fin_error(FIN_ERR_MEMORY, "out of memory building the JSON summary");
     return FIN_OK;
+}
+
+int fin_metrics_option(fin_cli *cli, const char *arg, const char **output, const char **json,
+                       enum fin_region_rule *rule)
+{
+    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0)
+        fin_cli_value(cli, output, ": expected a file name");
+    else if (strcmp(arg, "--json") == 0)
+        fin_cli_value(cli, json, ": expected a file name");
+    else if (strcmp(arg, "--region-rule") == 0)
+        fin_metrics_option_region_rule(cli, rule);
+    else
+        return 0;
+    return 1;
+}
+
+void fin_metrics_option_region_rule(fin_cli *cli, enum fin_region_rule *rule)
+{
+    const char *value = fin_cli_next(cli);
+    if (!value)
+        value = "";
+    if (strcmp(value, "any") == 0)
+        *rule = FIN_REGION_ANY;
+    else if (strcmp(value, "all") == 0)
+        *rule = FIN_REGION_ALL;
+    else
+        fin_cli_error(cli, "--region-rule: expected any or all, got \"%s\"", value);
+}
+
+const char *fin_metrics_region_rule_name(enum fin_region_rule rule)
+{
+    return rule == FIN_REGION_ALL ? "all" : "any";
+}
+
+void fin_metrics_check_output(fin_cli *cli, const char *path, const char *why)
+{
+    if (!path) {
+        fin_cli_error(cli, "-o OUT.vtkhdf is required");
+        return;
+    }
+    const char *ext = fin_path_extension(path);
+    if (strcmp(ext, ".vtkhdf") != 0 && strcmp(ext, ".hdf") != 0 && strcmp(ext, ".vtk") != 0)
+        fin_cli_error(cli, "%s: OUT must be .vtkhdf, .hdf or .vtk (%s)", path, why);
+}
+
+int fin_metrics_write(fin_mesh *out, const char *stage, const json_t *summary, const char *const *omit,
+                      const char *mesh_path, const char *json_path)
+{
+    int status = FIN_OK;
+    fin_atomic_file json_file;
+    memset(&json_file, 0, sizeof json_file);
+    int mesh_written = 0;
+    json_t *record = json_deep_copy(summary);
+    for (; omit && *omit; omit++)
+        json_object_del(record, *omit);
+    FIN_TRY(fin_mesh_set_metadata(out, stage, record));
+    if (json_path)
+        FIN_TRY(fin_metrics_json_prepare(summary, json_path, &json_file));
+    FIN_TRY(fin_mesh_write(out, mesh_path, FIN_SPACE_LPS));
+    mesh_written = 1;
+    if (json_path)
+        FIN_TRY(fin_atomic_commit(&json_file));
+cleanup:
+    if (status != FIN_OK) {
+        fin_atomic_abort(&json_file);
+        if (mesh_written)
+            unlink(mesh_path);
+    }
+    return status;
 }

@@ -1,5 +1,6 @@
 /* metrics_common.h: what finesse-bldm and finesse-strain share: clocks,
- * atomic JSON summaries, region lists from tag arrays.
+ * atomic JSON summaries, region lists from tag arrays, the options both
+ * have (--region-rule, -o OUT) and the writing of their outputs.
  *
  * Regions: the cell arrays (or, when absent, the cell sets) named "leaflet"
  * (one region per non-zero id, named "leaflet_<id>"), "belly",
@@ -10,6 +11,7 @@
 #ifndef FIN_METRICS_COMMON_H
 #define FIN_METRICS_COMMON_H
 
+#include "cli.h"
 #include "fileio.h"
 #include "mesh.h"
 #include "stats.h"
@@ -51,5 +53,41 @@ int fin_metrics_json_prepare(const json_t *summary, const char *path, fin_atomic
  */
 int fin_metrics_add_stats(json_t *parent, const char *key, const double *values, size_t n,
                           const unsigned char *select);
+
+/**
+ * The options both metric stages have: -o/--output OUT and --json SUMMARY
+ * (a missing value: "OPTION: expected a file name") and --region-rule
+ * (fin_metrics_option_region_rule).  Returns 1 when @p arg was one of
+ * them (handled), else 0.
+ */
+int fin_metrics_option(fin_cli *cli, const char *arg, const char **output, const char **json,
+                       enum fin_region_rule *rule);
+
+/**
+ * --region-rule: takes the option's value from @p cli (none: "") and sets
+ * @p rule from "any" or "all"; anything else is reported as
+ * "--region-rule: expected any or all, got \"VALUE\"" and counted.
+ */
+void fin_metrics_option_region_rule(fin_cli *cli, enum fin_region_rule *rule);
+
+/** "all" or "any". */
+const char *fin_metrics_region_rule_name(enum fin_region_rule rule);
+
+/**
+ * Check -o OUT after parsing: reports "-o OUT.vtkhdf is required" when
+ * @p path is NULL, or "PATH: OUT must be .vtkhdf, .hdf or .vtk (@p why)"
+ * for another extension (why: which arrays need it).
+ */
+void fin_metrics_check_output(fin_cli *cli, const char *path, const char *why);
+
+/**
+ * Write a metric stage's outputs, all or none: @p summary without its
+ * members @p omit (NULL-terminated; e.g. the per-region statistics) goes
+ * into @p out's metadata under @p stage; @p out is written to @p mesh_path
+ * and, when @p json_path is not NULL, @p summary to @p json_path (prepared
+ * before the mesh, committed after it).  On failure neither file is left.
+ */
+int fin_metrics_write(fin_mesh *out, const char *stage, const json_t *summary, const char *const *omit,
+                      const char *mesh_path, const char *json_path);
 
 #endif /* FIN_METRICS_COMMON_H */

@@ -40,6 +40,7 @@
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #include "bvh.h"
+#include "cli.h"
 #include "fileio.h"
 #include "log.h"
 #include "mesh.h"
@@ -51,7 +52,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <unistd.h>
 
 #define PROGRAM "finesse-strain"
 #define WITHIN 0.03 /* the paper's strain agreement criterion (absolute strain) */
@@ -97,72 +97,28 @@ static void usage(FILE *stream)
 
 static int parse(int argc, char **argv, strain_ctrl *ctrl)
 {
-    int errors = 0;
-    const char *positional[2] = {NULL, NULL};
-    int n_positional = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        const char **target = NULL;
-        if (strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0)
-            ctrl->help = 1;
-        else if (strcmp(arg, "-v") == 0 || strcmp(arg, "--verbose") == 0)
-            ctrl->verbosity = FIN_VERBOSE;
-        else if (strcmp(arg, "-q") == 0 || strcmp(arg, "--quiet") == 0)
-            ctrl->verbosity = FIN_QUIET;
-        else if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0)
-            target = &ctrl->output.path;
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    for (const char *arg; (arg = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, arg) ||
+            fin_metrics_option(&cli, arg, &ctrl->output.path, &ctrl->json.path, &ctrl->region_rule.rule))
+            continue;
         else if (strcmp(arg, "--truth") == 0)
-            target = &ctrl->truth.path;
-        else if (strcmp(arg, "--json") == 0)
-            target = &ctrl->json.path;
-        else if (strcmp(arg, "--region-rule") == 0) {
-            const char *value = i + 1 < argc ? argv[++i] : "";
-            if (strcmp(value, "any") == 0)
-                ctrl->region_rule.rule = FIN_REGION_ANY;
-            else if (strcmp(value, "all") == 0)
-                ctrl->region_rule.rule = FIN_REGION_ALL;
-            else {
-                fin_error(FIN_ERR_USAGE, "--region-rule: expected any or all, got \"%s\"", value);
-                errors++;
-            }
-        } else if (strcmp(arg, "-") != 0 && arg[0] == '-' && arg[1] != '\0') {
-            fin_error(FIN_ERR_USAGE, "unknown option %s (see " PROGRAM " -h)", arg);
-            errors++;
-        } else if (n_positional < 2) {
-            positional[n_positional++] = arg;
-        } else {
-            fin_error(FIN_ERR_USAGE, "unexpected argument %s: expected REFERENCE and DEFORMED only", arg);
-            errors++;
-        }
-        if (target) {
-            if (i + 1 < argc)
-                *target = argv[++i];
-            else {
-                fin_error(FIN_ERR_USAGE, "%s: expected a file name", arg);
-                errors++;
-            }
-        }
+            fin_cli_value(&cli, &ctrl->truth.path, ": expected a file name");
+        else if (fin_cli_is_option(arg))
+            fin_cli_unknown(&cli, arg);
+        else
+            fin_cli_positional(&cli, arg, 2, "REFERENCE and DEFORMED");
     }
+    ctrl->help = cli.help;
+    ctrl->verbosity = cli.verbosity;
     if (ctrl->help)
         return FIN_OK;
-    if (n_positional < 2) {
-        fin_error(FIN_ERR_USAGE, "expected REFERENCE and DEFORMED (see " PROGRAM " -h)");
-        errors++;
-    }
-    ctrl->reference = positional[0];
-    ctrl->deformed = positional[1];
-    if (!ctrl->output.path) {
-        fin_error(FIN_ERR_USAGE, "-o OUT.vtkhdf is required");
-        errors++;
-    } else {
-        const char *ext = fin_path_extension(ctrl->output.path);
-        if (strcmp(ext, ".vtkhdf") != 0 && strcmp(ext, ".hdf") != 0 && strcmp(ext, ".vtk") != 0) {
-            fin_error(FIN_ERR_USAGE, "%s: OUT must be .vtkhdf, .hdf or .vtk (cell and point arrays are needed)",
-                      ctrl->output.path);
-            errors++;
-        }
-    }
-    return errors ? FIN_ERR_USAGE : FIN_OK;
+    fin_cli_require_positional(&cli, 2, "REFERENCE and DEFORMED");
+    ctrl->reference = cli.positional[0];
+    ctrl->deformed = cli.positional[1];
+    fin_metrics_check_output(&cli, ctrl->output.path, "cell and point arrays are needed");
+    return fin_cli_status(&cli);
 }
 
 static int same_topology(const fin_mesh *a, const fin_mesh *b)
@@ -249,6 +205,20 @@ static json_t *upstream_run(const json_t *metadata)
     return run;
 }
 
+/* fin_strain_mesh, its error reported once with @p path in front. */
+static int strain_named(fin_mesh *mesh, const double *current, const char *path)
+{
+    fin_log_capture(1);
+    int status = fin_strain_mesh(mesh, current);
+    fin_log_capture(0);
+    if (status != FIN_OK) {
+        char message[512];
+        snprintf(message, sizeof message, "%s", fin_last_error());
+        status = fin_error(status, "%s: %s", path, message);
+    }
+    return status;
+}
+
 /* Truth nodal E1, E2 (and cell E1, E2 when the truth has our mesh) at our nodes. */
 typedef struct truth_values {
     double *node_E1, *node_E2;   /* n_points */
@@ -278,15 +248,7 @@ static int truth_load(const char *path, const fin_mesh *ours, truth_values *out)
     FIN_TRY(fin_mesh_read(path, &truth));
     if (fin_mesh_point_array(truth, "displacement")) {
         FIN_TRY(fin_mesh_current_points(truth, &x));
-        fin_log_capture(1); /* report once, with the file name */
-        status = fin_strain_mesh(truth, x);
-        fin_log_capture(0);
-        if (status != FIN_OK) {
-            char message[512];
-            snprintf(message, sizeof message, "%s", fin_last_error());
-            status = fin_error(status, "%s: %s", path, message);
-            goto cleanup;
-        }
+        FIN_TRY(strain_named(truth, x, path));
     }
     fin_array *tE1 = fin_mesh_point_array(truth, "E1"), *tE2 = fin_mesh_point_array(truth, "E2");
     if (!tE1 || !tE2 || tE1->type != FIN_ARRAY_REAL || tE2->type != FIN_ARRAY_REAL || tE1->components != 1 ||
@@ -434,7 +396,7 @@ static int build_summary(const strain_ctrl *ctrl, const fin_mesh *out, const tru
     }
     json_object_set_new(s, "regions", regs);
     regs = NULL;
-    json_object_set_new(s, "region_rule", json_string(ctrl->region_rule.rule == FIN_REGION_ALL ? "all" : "any"));
+    json_object_set_new(s, "region_rule", json_string(fin_metrics_region_rule_name(ctrl->region_rule.rule)));
     json_object_set_new(s, "counts", json_pack("{s:I, s:I}", "nodes", (json_int_t)out->n_points, "cells",
                                                (json_int_t)out->n_cells));
     json_object_set_new(s, "inputs", json_pack("{s:s, s:s, s:s?}", "reference", ctrl->reference, "deformed",
@@ -461,9 +423,6 @@ static int run(const strain_ctrl *ctrl)
     json_t *summary = NULL, *upstream = NULL;
     truth_values truth;
     memset(&truth, 0, sizeof truth);
-    fin_atomic_file json_file;
-    memset(&json_file, 0, sizeof json_file);
-    int mesh_written = 0;
     int self = strcmp(ctrl->reference, "-") == 0 || strcmp(ctrl->reference, ctrl->deformed) == 0;
 
     FIN_TRY(fin_mesh_read(ctrl->deformed, &deformed));
@@ -503,15 +462,7 @@ static int run(const strain_ctrl *ctrl)
     FIN_TRY(fin_mesh_add_point_array(out, "displacement", FIN_ARRAY_REAL, 3, &u));
     for (size_t i = 0; i < 3 * out->n_points; i++)
         u->reals[i] = current[i] - out->points[i];
-    fin_log_capture(1); /* report once, with the file name */
-    status = fin_strain_mesh(out, current);
-    fin_log_capture(0);
-    if (status != FIN_OK) {
-        char message[512];
-        snprintf(message, sizeof message, "%s", fin_last_error());
-        status = fin_error(status, "%s: %s", ctrl->deformed, message);
-        goto cleanup;
-    }
+    FIN_TRY(strain_named(out, current, ctrl->deformed));
     fin_array *node_error = NULL;
     if (ctrl->truth.path) {
         FIN_TRY(truth_load(ctrl->truth.path, out, &truth));
@@ -531,16 +482,9 @@ static int run(const strain_ctrl *ctrl)
     FIN_TRY(build_summary(ctrl, out, ctrl->truth.path ? &truth : NULL, node_error ? node_error->reals : NULL,
                           upstream, &summary));
     json_object_set_new(summary, "timings", json_pack("{s:f}", "wall_s", fin_metrics_seconds() - start));
-    json_t *record = json_deep_copy(summary);
-    json_object_del(record, "regions");
-    FIN_TRY(fin_mesh_set_metadata(out, "strain", record));
     json_object_set(summary, "upstream", upstream ? upstream : json_null());
-    if (ctrl->json.path)
-        FIN_TRY(fin_metrics_json_prepare(summary, ctrl->json.path, &json_file));
-    FIN_TRY(fin_mesh_write(out, ctrl->output.path, FIN_SPACE_LPS));
-    mesh_written = 1;
-    if (ctrl->json.path)
-        FIN_TRY(fin_atomic_commit(&json_file));
+    static const char *const omit[] = {"regions", "upstream", NULL}; /* upstream: DEFORMED's own metadata */
+    FIN_TRY(fin_metrics_write(out, "strain", summary, omit, ctrl->output.path, ctrl->json.path));
     json_t *e1 = json_object_get(summary, "E1");
     fin_info("E1 median %.4g [%.4g-%.4g] over %zu cells", json_real_value(json_object_get(e1, "median")),
              json_real_value(json_object_get(e1, "q25")), json_real_value(json_object_get(e1, "q75")), out->n_cells);
@@ -551,11 +495,6 @@ static int run(const strain_ctrl *ctrl)
                  100 * json_real_value(json_object_get(e, "within_0.03")));
     }
 cleanup:
-    if (status != FIN_OK) {
-        fin_atomic_abort(&json_file);
-        if (mesh_written)
-            unlink(ctrl->output.path);
-    }
     json_decref(summary);
     json_decref(upstream);
     truth_free(&truth);
@@ -580,8 +519,5 @@ int main(int argc, char **argv)
     }
     if (status != FIN_OK)
         return 2;
-    status = run(&ctrl);
-    if (status == FIN_ERR_USAGE)
-        return 2;
-    return status == FIN_OK ? 0 : 1;
+    return fin_cli_exit_code(run(&ctrl));
 }

@@ -21,6 +21,7 @@
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
+#include "cli.h"
 #include "figure.h"
 #include "log.h"
 #include "png_out.h"
@@ -139,10 +140,10 @@ static int split_outlines(struct control *c, const char *text)
 /* Parse the command line, reporting every bad option; 0 ok, 2 bad usage, -1 help printed. */
 static int parse(int argc, char **argv, struct control *c)
 {
-    int bad = 0;
+    fin_cli cli;
+    fin_cli_init(&cli, "finesse-render", argc, argv);
     fin_render_options *r = &c->render;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
+    for (const char *a; (a = fin_cli_next(&cli));) {
         /* options with a value: --name VALUE or --name=VALUE */
         static const char *const valued[] = {"-o", "--output", "--field", "--view", "--size", "--range",
                                              "--colormap", "--unit", "--target", "--outline", "--title",
@@ -160,14 +161,8 @@ static int parse(int argc, char **argv, struct control *c)
         int takes_value = 0;
         for (size_t k = 0; k < sizeof valued / sizeof valued[0]; k++)
             takes_value |= strcmp(name, valued[k]) == 0;
-        if (takes_value && !value) {
-            if (i + 1 >= argc) {
-                fin_error(FIN_ERR_USAGE, "%s needs a value (see -h)", name);
-                bad = 1;
-                continue;
-            }
-            value = argv[++i];
-        }
+        if (takes_value && !value && !fin_cli_value(&cli, &value, " needs a value (see -h)"))
+            continue;
         if (strcmp(name, "-h") == 0 || strcmp(name, "--help") == 0) {
             usage(stdout);
             return -1;
@@ -180,21 +175,16 @@ static int parse(int argc, char **argv, struct control *c)
         } else if (strcmp(name, "--field") == 0) {
             r->field = value;
         } else if (strcmp(name, "--view") == 0) {
-            bad |= fin_render_view_parse(value, &r->view) != FIN_OK;
+            cli.errors += fin_render_view_parse(value, &r->view) != FIN_OK;
         } else if (strcmp(name, "--size") == 0) {
-            if (!parse_size(value, &r->width, &r->height) || r->width < 1 || r->height < 1) {
-                fin_error(FIN_ERR_USAGE, "--size %s: expected WxH with positive integers (e.g. 1600x1200)",
-                          value);
-                bad = 1;
-            }
+            if (!parse_size(value, &r->width, &r->height) || r->width < 1 || r->height < 1)
+                fin_cli_error(&cli, "--size %s: expected WxH with positive integers (e.g. 1600x1200)", value);
         } else if (strcmp(name, "--range") == 0) {
-            if (!parse_range(value, &r->range_min, &r->range_max)) {
-                fin_error(FIN_ERR_USAGE, "--range %s: expected MIN:MAX with finite MIN < MAX", value);
-                bad = 1;
-            }
+            if (!parse_range(value, &r->range_min, &r->range_max))
+                fin_cli_error(&cli, "--range %s: expected MIN:MAX with finite MIN < MAX", value);
             r->fixed_range = 1;
         } else if (strcmp(name, "--colormap") == 0) {
-            bad |= fin_colormap_parse(value, &r->colormap) != FIN_OK;
+            cli.errors += fin_colormap_parse(value, &r->colormap) != FIN_OK;
         } else if (strcmp(name, "--unit") == 0) {
             r->unit = value;
         } else if (strcmp(name, "--target") == 0) {
@@ -203,19 +193,15 @@ static int parse(int argc, char **argv, struct control *c)
             int s = split_outlines(c, value);
             if (s == FIN_ERR_MEMORY)
                 return 1;
-            bad |= s != FIN_OK;
+            cli.errors += s != FIN_OK;
         } else if (strcmp(name, "--title") == 0) {
             r->title = value;
         } else if (strcmp(name, "--supersample") == 0) {
-            if (!parse_int(value, &r->supersample) || r->supersample < 1 || r->supersample > 4) {
-                fin_error(FIN_ERR_USAGE, "--supersample %s: expected 1, 2, 3 or 4", value);
-                bad = 1;
-            }
+            if (!parse_int(value, &r->supersample) || r->supersample < 1 || r->supersample > 4)
+                fin_cli_error(&cli, "--supersample %s: expected 1, 2, 3 or 4", value);
         } else if (strcmp(name, "--repeat") == 0) {
-            if (!parse_int(value, &c->repeat) || c->repeat < 1 || c->repeat > 1000) {
-                fin_error(FIN_ERR_USAGE, "--repeat %s: expected 1..1000", value);
-                bad = 1;
-            }
+            if (!parse_int(value, &c->repeat) || c->repeat < 1 || c->repeat > 1000)
+                fin_cli_error(&cli, "--repeat %s: expected 1..1000", value);
         } else if (strcmp(name, "--edges") == 0) {
             r->edges = 1;
         } else if (strcmp(name, "--deformed") == 0) {
@@ -224,27 +210,21 @@ static int parse(int argc, char **argv, struct control *c)
             r->deformed = 0;
         } else if (strcmp(name, "--no-colorbar") == 0) {
             r->colorbar = 0;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            fin_error(FIN_ERR_USAGE, "unknown option '%s' (see -h)", a);
-            bad = 1;
+        } else if (fin_cli_is_option(a)) {
+            fin_cli_error(&cli, "unknown option '%s' (see -h)", a);
         } else if (!c->input) {
             c->input = a;
         } else {
-            fin_error(FIN_ERR_USAGE, "one MESH only ('%s' and '%s')", c->input, a);
-            bad = 1;
+            fin_cli_error(&cli, "one MESH only ('%s' and '%s')", c->input, a);
         }
     }
-    if (!bad && !c->input) {
-        fin_error(FIN_ERR_USAGE, "no MESH given (see -h)");
-        bad = 1;
-    }
-    if (!bad && !c->output) {
-        fin_error(FIN_ERR_USAGE, "no output: name the PNG with -o OUT.png");
-        bad = 1;
-    }
+    if (!cli.errors && !c->input)
+        fin_cli_error(&cli, "no MESH given (see -h)");
+    if (!cli.errors && !c->output)
+        fin_cli_error(&cli, "no output: name the PNG with -o OUT.png");
     c->render.outlines = c->outlines;
     c->render.n_outlines = c->n_outlines;
-    return bad ? 2 : 0;
+    return cli.errors ? 2 : 0;
 }
 
 static double now(void)
@@ -364,8 +344,7 @@ int main(int argc, char **argv)
     setenv("GALLIUM_DRIVER", "llvmpipe", 0);
     int code = parse(argc, argv, &control);
     if (code == 0) {
-        int status = run(&control);
-        code = status == FIN_OK ? 0 : status == FIN_ERR_USAGE ? 2 : 1;
+        code = fin_cli_exit_code(run(&control));
     } else if (code < 0) {
         code = 0;
     }

@@ -16,14 +16,7 @@
 #include <string.h>
 
 static uint64_t rng = 2024;
-static double uniform(void)
-{
-    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double uniform(void) { return test_uniform(&rng); }
 
 /* n random triangles of size ~ 0.1..1 in a 10 mm box, sharing some vertices. */
 static void soup(size_t n, double **points, int64_t **tris)

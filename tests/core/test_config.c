@@ -15,23 +15,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-/* Write @p text to a file in the test's scratch folder; returns its path (static buffer). */
-static const char *write_case(const char *name, const char *text)
-{
-    static char path[1024];
-    snprintf(path, sizeof path, "%s/%s", test_tmp_dir(), name);
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return NULL;
-    fputs(text, f);
-    fclose(f);
-    return path;
-}
-
 /* Read @p text expecting failure with @p status; the message must contain every part. */
 static int expect_error(const char *text, int status, const char *part1, const char *part2)
 {
-    const char *path = write_case("bad.ini", text);
+    const char *path = test_write_file("bad.ini", text, 0);
     fin_config *config = NULL;
     fin_log_capture(1);
     fin_clear_error();
@@ -150,7 +137,7 @@ static const char *good_case =
 
 static void test_config_read_values(void)
 {
-    const char *path = write_case("case.ini", good_case);
+    const char *path = test_write_file("case.ini", good_case, 0);
     fin_config *config = NULL;
     TEST_OK(fin_config_read(path, &config));
     TEST_CHECK(strcmp(fin_config_string(config, "case", "name"), "tc1") == 0, "';' comment cut: '%s'",
@@ -201,8 +188,8 @@ static void test_config_read_values(void)
 
 static void test_config_crlf_bom_and_blank_value(void)
 {
-    const char *path = write_case("crlf.ini", "\xef\xbb\xbf[loads]\r\npressure = 10 kPa\r\n"
-                                              "[case]\r\nname =\r\n");
+    const char *path = test_write_file("crlf.ini", "\xef\xbb\xbf[loads]\r\npressure = 10 kPa\r\n"
+                                              "[case]\r\nname =\r\n", 0);
     fin_config *config = NULL;
     TEST_OK(fin_config_read(path, &config));
     TEST_CLOSE(fin_config_real(config, "loads", "pressure"), 0.01, 0, 4e-16, "CRLF line");
@@ -210,7 +197,7 @@ static void test_config_crlf_bom_and_blank_value(void)
     TEST_CHECK(fin_config_is_set(config, "case", "name"), "blank value is still set");
     fin_config_destroy(&config);
     /* An empty file gives the defaults. */
-    TEST_OK(fin_config_read(write_case("empty.ini", ""), &config));
+    TEST_OK(fin_config_read(test_write_file("empty.ini", "", 0), &config));
     TEST_CLOSE(fin_config_real(config, "loads", "pressure"), 0.0133, 0, 4e-16, "default");
     fin_config_destroy(&config);
 }
@@ -319,7 +306,7 @@ static void test_config_errors(void)
     if (!expect_error("[loads]\npressure = 1\nnonsense\n", FIN_ERR_INPUT, "line 2", "missing unit"))
         return;
     /* not text */
-    const char *path = write_case("nul.ini", "[loads]\n");
+    const char *path = test_write_file("nul.ini", "[loads]\n", 0);
     FILE *f = fopen(path, "ab");
     TEST_CHECK(f != NULL, "append");
     fputc(0, f);
@@ -341,7 +328,7 @@ static void test_config_long_lines(void)
     /* "name = " is 7 characters: a value of 192 makes a 199-character line */
     snprintf(text, sizeof text, "[case]\n; comment\nname = %.*s\n", 192, name);
     fin_config *config = NULL;
-    TEST_OK(fin_config_read(write_case("long.ini", text), &config));
+    TEST_OK(fin_config_read(test_write_file("long.ini", text, 0), &config));
     TEST_CHECK(strlen(fin_config_string(config, "case", "name")) == 192, "199-character line read whole");
     fin_config_destroy(&config);
     snprintf(text, sizeof text, "[case]\n; comment\nname = %.*s\n", 193, name);
@@ -353,7 +340,7 @@ static void test_config_long_lines(void)
         return;
     /* CRLF: the '\r' is not counted */
     snprintf(text, sizeof text, "[case]\r\nname = %.*s\r\n", 192, name);
-    TEST_OK(fin_config_read(write_case("long.ini", text), &config));
+    TEST_OK(fin_config_read(test_write_file("long.ini", text, 0), &config));
     fin_config_destroy(&config);
 }
 
@@ -411,7 +398,7 @@ static void test_config_set(void)
     TEST_CHECK(fin_config_int(config, "solver", "max_iterations") == 30, "unchanged");
     fin_config_destroy(&config);
     /* Over a file: a set key overrides the file's value (no duplicate error). */
-    TEST_OK(fin_config_read(write_case("case.ini", good_case), &config));
+    TEST_OK(fin_config_read(test_write_file("case.ini", good_case, 0), &config));
     TEST_OK(fin_config_set(config, "solver.max_iterations=40"));
     TEST_CHECK(fin_config_int(config, "solver", "max_iterations") == 40, "override");
     fin_config_destroy(&config);
@@ -422,7 +409,7 @@ static void test_config_json_and_ini_round_trip(void)
 {
     fin_config *config = NULL, *back = NULL, *again = NULL;
     json_t *json = NULL, *json_back = NULL, *json_again = NULL;
-    TEST_OK(fin_config_read(write_case("case.ini", good_case), &config));
+    TEST_OK(fin_config_read(test_write_file("case.ini", good_case, 0), &config));
     json = fin_config_to_json(config);
     TEST_CHECK(json != NULL, "to_json");
     json_t *loads = json_object_get(json, "loads");
@@ -480,7 +467,7 @@ static void test_config_json_and_ini_round_trip(void)
 /* Fail the n-th allocation for every n: each read fails cleanly or succeeds, no leak. */
 static void test_config_allocation_torture(void)
 {
-    const char *path = write_case("case.ini", good_case);
+    const char *path = test_write_file("case.ini", good_case, 0);
     long before = fin_alloc_live_blocks();
     int succeeded = 0;
     long n = 0;
@@ -546,7 +533,7 @@ static void test_config_load(void)
 {
     const char *sets[] = {"solver.max_iterations=12", "loads.pressure=5 kPa"};
     fin_config *config = NULL;
-    TEST_OK(fin_config_load(write_case("case.ini", good_case), 2, sets, &config));
+    TEST_OK(fin_config_load(test_write_file("case.ini", good_case, 0), 2, sets, &config));
     TEST_CHECK(fin_config_int(config, "solver", "max_iterations") == 12, "override");
     TEST_CLOSE(fin_config_real(config, "loads", "pressure"), 0.005, 0, 4e-16, "override");
     TEST_CHECK(fin_config_bool(config, "loads", "annulus_motion") == 1, "file value kept");
@@ -564,7 +551,7 @@ static void test_config_load(void)
     TEST_CHECK(strstr(fin_last_error(), "[solver] dt_min (0.001 s) must be at most dt_initial (0.0001 s)"),
                "%s", fin_last_error());
     const char *taut[] = {"chordae.stretch_taut=1.01"};
-    TEST_CHECK(fin_config_load(write_case("case.ini", "[solver]\n"), 1, taut, &config) ==
+    TEST_CHECK(fin_config_load(test_write_file("case.ini", "[solver]\n", 0), 1, taut, &config) ==
                        FIN_ERR_INPUT &&
                    strstr(fin_last_error(), "case.ini: [chordae] stretch_slack (1.01) must be less "
                                             "than stretch_taut (1.01)"),

@@ -61,28 +61,20 @@ static void test_convert_usage(void)
     const char *dir = test_tmp_dir();
     int rc = test_run(out, sizeof out, CONVERT " -h", bin);
     TEST_CHECK(rc == 0 && strstr(out, "usage: finesse-convert IN OUT"), "-h: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " --help", bin);
-    TEST_CHECK(rc == 0 && strstr(out, "--space"), "--help: rc %d", rc);
-    rc = test_run(out, sizeof out, CONVERT, bin);
-    TEST_CHECK(rc == 2 && strstr(out, "expected IN and OUT"), "no arguments: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " a.vtk b.vtkhdf --frobnicate", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "finesse-convert: error: unknown option --frobnicate"),
-               "bad option: rc %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 0, "--space", CONVERT " --help", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "expected IN and OUT", CONVERT, bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "finesse-convert: error: unknown option --frobnicate",
+                    CONVERT " a.vtk b.vtkhdf --frobnicate", bin);
     rc = test_run(out, sizeof out, CONVERT " a.vtk b.vtkhdf --space XYZ --bogus", bin);
     TEST_CHECK(rc == 2 && strstr(out, "--space: expected LPS or RAS") && strstr(out, "--bogus"),
                "every bad option is reported: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " a.vtk b.vtkhdf --space", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "--space"), "--space without value: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " a.obj b.vtkhdf", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "a.obj: cannot read \".obj\""), "unknown IN extension: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " a.vtk b.ply", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "b.ply: cannot write \".ply\""), "unwritable OUT: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " a.vtk b.stl --binary", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "--binary applies to .vtk"), "--binary with .stl: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " a.vtk b.vtk c.vtk", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "unexpected argument c.vtk"), "three files: rc %d: %s", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " %s/absent.vtk %s/out.vtkhdf", bin, dir, dir);
-    TEST_CHECK(rc == 1 && strstr(out, "absent.vtk: cannot open"), "missing input: rc %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "--space", CONVERT " a.vtk b.vtkhdf --space", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "a.obj: cannot read \".obj\"", CONVERT " a.obj b.vtkhdf", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "b.ply: cannot write \".ply\"", CONVERT " a.vtk b.ply", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "--binary applies to .vtk", CONVERT " a.vtk b.stl --binary", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "unexpected argument c.vtk", CONVERT " a.vtk b.vtk c.vtk", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 1, "absent.vtk: cannot open",
+                    CONVERT " %s/absent.vtk %s/out.vtkhdf", bin, dir, dir);
     char path[1200];
     snprintf(path, sizeof path, "%s/out.vtkhdf", dir);
     TEST_CHECK(!test_file_exists(path), "no output after a failure");
@@ -109,8 +101,7 @@ static void test_convert_malformed_input(void)
     snprintf(in, sizeof in, "%s/good.vtkhdf", dir);
     TEST_OK(fin_vtkhdf_write(mesh, in, FIN_SPACE_LPS));
     fin_mesh_destroy(&mesh);
-    rc = test_run(out, sizeof out, CONVERT " %s %s/none/out.vtkhdf", bin, in, dir);
-    TEST_CHECK(rc == 1 && strstr(out, "cannot create output file"), "rc %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 1, "cannot create output file", CONVERT " %s %s/none/out.vtkhdf", bin, in, dir);
 }
 
 static void test_convert_vtkhdf_ras(void)
@@ -128,8 +119,7 @@ static void test_convert_vtkhdf_ras(void)
     TEST_OK(fin_vtkhdf_write(mesh, in, FIN_SPACE_LPS));
     int rc = test_run(out, sizeof out, CONVERT " -q %s %s --space RAS", bin, in, ras);
     TEST_CHECK(rc == 0 && out[0] == '\0', "-q conversion: rc %d, output \"%s\"", rc, out);
-    rc = test_run(out, sizeof out, CONVERT " %s %s", bin, ras, back_path);
-    TEST_CHECK(rc == 0 && strstr(out, "5 points, 2 cells"), "back to LPS: rc %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 0, "5 points, 2 cells", CONVERT " %s %s", bin, ras, back_path);
     TEST_OK(fin_vtkhdf_read(ras, &r));
     TEST_CHECK(strcmp(json_string_value(json_object_get(r->metadata, "input_space")), "RAS") == 0,
                "the RAS file says RAS");

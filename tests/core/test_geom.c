@@ -16,14 +16,7 @@
 #include <string.h>
 
 static uint64_t rng = 42;
-static double uniform(void)
-{
-    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double uniform(void) { return test_uniform(&rng); }
 static void random_point(double *p, double scale)
 {
     for (int k = 0; k < 3; k++)

@@ -10,38 +10,24 @@
 #include "markups.h"
 #include "test.h"
 
-#include <dirent.h>
 #include <jansson.h>
 #include <math.h>
 #include <string.h>
 
 #define SCHEMA "\"@schema\": \"https://raw.githubusercontent.com/slicer/slicer/master/Modules/Loadable/Markups/Resources/Schema/markups-schema-v1.0.3.json#\""
 
-/** Write @p text to <tmp>/@p name; returns the path (static buffer, one at a time). */
-static const char *fixture(const char *dir, const char *name, const char *text)
-{
-    static char path[1200];
-    snprintf(path, sizeof path, "%s/%s", dir, name);
-    FILE *f = fopen(path, "w");
-    if (f) {
-        fputs(text, f);
-        fclose(f);
-    }
-    return path;
-}
-
 static void test_markups_closed_curve_lps(void)
 {
     const char *dir = test_tmp_dir();
     /* Slicer writes exact zeros as the integer 0 */
-    const char *path = fixture(dir, "ring.mrk.json",
+    const char *path = test_write_file_in(dir, "ring.mrk.json",
         "{" SCHEMA ", \"markups\": [{\"type\": \"ClosedCurve\", \"name\": \"ring\",\n"
         "  \"coordinateSystem\": \"LPS\", \"coordinateUnits\": \"mm\",\n"
         "  \"controlPoints\": [\n"
         "   {\"id\": \"1\", \"label\": \"R-1\", \"position\": [1.5, 0, -2.25], \"positionStatus\": \"defined\"},\n"
         "   {\"id\": \"2\", \"label\": \"R-2\", \"position\": [0, 1, 0], \"positionStatus\": \"defined\"},\n"
         "   {\"id\": \"3\", \"label\": \"R-3\", \"position\": [-1, 0, 1e-3], \"positionStatus\": \"defined\"},\n"
-        "   {\"id\": \"4\", \"label\": \"R-4\", \"position\": [0, -1.0, 0], \"positionStatus\": \"defined\"}]}]}\n");
+        "   {\"id\": \"4\", \"label\": \"R-4\", \"position\": [0, -1.0, 0], \"positionStatus\": \"defined\"}]}]}\n", 0);
     fin_markup *m = NULL;
     TEST_OK(fin_markup_read(path, 0, &m));
     TEST_CHECK(m->type == FIN_MARKUP_CLOSED_CURVE, "type %d", (int)m->type);
@@ -60,10 +46,10 @@ static void test_markups_closed_curve_lps(void)
 static void test_markups_curve_ras(void)
 {
     const char *dir = test_tmp_dir();
-    const char *path = fixture(dir, "curve.mrk.json",
+    const char *path = test_write_file_in(dir, "curve.mrk.json",
         "{\"markups\": [{\"type\": \"Curve\", \"coordinateSystem\": \"RAS\",\n"
         "  \"controlPoints\": [\n"
-        "   {\"position\": [1, 2, 3]}, {\"position\": [-4.5, 5, 6]}, {\"position\": [7, -8, 9.25]}]}]}\n");
+        "   {\"position\": [1, 2, 3]}, {\"position\": [-4.5, 5, 6]}, {\"position\": [7, -8, 9.25]}]}]}\n", 0);
     fin_markup *m = NULL;
     TEST_OK(fin_markup_read(path, 0, &m));
     TEST_CHECK(m->type == FIN_MARKUP_CURVE, "type");
@@ -79,7 +65,7 @@ static void test_markups_curve_ras(void)
 static void test_markups_point_list_um_skipped(void)
 {
     const char *dir = test_tmp_dir();
-    const char *path = fixture(dir, "points.mrk.json",
+    const char *path = test_write_file_in(dir, "points.mrk.json",
         "{\"markups\": [\n"
         " {\"type\": \"Fiducial\", \"name\": \"first\", \"controlPoints\": [{\"position\": [1, 1, 1]}]},\n"
         " {\"type\": \"PointList\", \"name\": \"second\", \"coordinateUnits\": \"um\",\n"
@@ -87,7 +73,7 @@ static void test_markups_point_list_um_skipped(void)
         "   {\"label\": \"a\", \"position\": [1000, -2500, 0], \"positionStatus\": \"defined\"},\n"
         "   {\"label\": \"b\", \"position\": [1, 2, 3], \"positionStatus\": \"undefined\"},\n"
         "   {\"label\": \"c\", \"positionStatus\": \"preview\"},\n"
-        "   {\"label\": \"d\", \"position\": [0, 0, 500], \"positionStatus\": \"defined\"}]}]}\n");
+        "   {\"label\": \"d\", \"position\": [0, 0, 500], \"positionStatus\": \"defined\"}]}]}\n", 0);
     fin_markup *m = NULL;
     TEST_OK(fin_markup_read(path, 1, &m));
     TEST_CHECK(m->type == FIN_MARKUP_POINT_LIST && strcmp(m->name, "second") == 0, "second markup");
@@ -168,7 +154,7 @@ static void test_markups_malformed(void)
         const struct bad_case *c = &bad_cases[i];
         char name[64];
         snprintf(name, sizeof name, "%s.mrk.json", c->name);
-        const char *path = fixture(dir, name, c->text);
+        const char *path = test_write_file_in(dir, name, c->text, 0);
         fin_markup *m = NULL;
         fin_clear_error();
         int status = fin_markup_read(path, 0, &m);
@@ -186,20 +172,6 @@ static void test_markups_malformed(void)
     TEST_CHECK(fin_markup_read(path, 0, &m) == FIN_ERR_IO, "missing file");
     TEST_CHECK(strstr(fin_last_error(), path), "names the file: %s", fin_last_error());
     fin_log_capture(0);
-}
-
-/** Number of entries of @p dir other than . and .. */
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    int n = 0;
-    if (!d)
-        return -1;
-    for (struct dirent *e; (e = readdir(d));)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, ".."))
-            n++;
-    closedir(d);
-    return n;
 }
 
 static void test_markups_write_round_trip(void)
@@ -257,32 +229,26 @@ static void test_markups_write_round_trip(void)
     TEST_CHECK(fin_markup_write(m, path) == FIN_ERR_IO, "missing folder");
     fin_markup_destroy(&m);
     fin_log_capture(0);
-    TEST_CHECK(count_entries(dir) == 0, "no file or temporary left");
+    TEST_CHECK(test_count_entries(dir) == 0, "no file or temporary left");
+}
+
+/* One try of the torture: read, then free what was read. */
+static int read_and_free(void *path)
+{
+    fin_markup *m = NULL;
+    int status = fin_markup_read(path, 0, &m);
+    fin_markup_destroy(&m);
+    return status;
 }
 
 static void test_markups_allocation_torture(void)
 {
     const char *dir = test_tmp_dir();
-    const char *path = fixture(dir, "t.mrk.json",
+    const char *path = test_write_file_in(dir, "t.mrk.json",
         "{\"markups\": [{\"type\": \"Curve\", \"name\": \"n\", \"controlPoints\": [\n"
         "{\"label\": \"a\", \"position\": [0, 0, 0]}, {\"label\": \"b\", \"position\": [1, 0, 0]},\n"
-        "{\"label\": \"c\", \"position\": [0, 1, 0]}]}]}");
-    long before = fin_alloc_live_blocks();
-    int reached = 0;
-    fin_log_capture(1);
-    for (long n = 0; n < 100 && !reached; n++) {
-        fin_markup *m = NULL;
-        fin_alloc_fail_after(n, 0);
-        int status = fin_markup_read(path, 0, &m);
-        fin_alloc_fail_after(-1, 0);
-        TEST_CHECK(status == FIN_OK || status == FIN_ERR_MEMORY, "allocation %ld: %d %s", n, status,
-                   fin_last_error());
-        reached = status == FIN_OK;
-        fin_markup_destroy(&m);
-        TEST_CHECK(fin_alloc_live_blocks() == before, "leak after failing allocation %ld", n);
-    }
-    fin_log_capture(0);
-    TEST_CHECK(reached, "a read succeeded within 100 allocations");
+        "{\"label\": \"c\", \"position\": [0, 1, 0]}]}]}", 0);
+    TEST_ALLOC_TORTURE(path, 100, read_and_free, (void *)path);
 }
 
 /* The real markups of the Texas TriValve data set (README of the data gives the counts). */

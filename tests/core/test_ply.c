@@ -9,35 +9,13 @@
 #include "log.h"
 #include "mesh.h"
 #include "surface_io.h"
+#include "fixture_surface.h"
 #include "test.h"
 
 #include <stdio.h>
 #include <string.h>
 
 #define FIXTURES "tests/core/fixtures/"
-
-static const double fixture_points[7][3] = {{0, 0, 0}, {1, 0, 0},   {1, 1, 0},     {0, 1, 0},
-                                            {2, 0, 0.5}, {2, 1, 0.25}, {3, 0.5, -0.125}};
-static const int64_t fixture_cells[5][4] = {
-    {0, 1, 2, 3}, {1, 4, 5, -1}, {1, 4, 6, -1}, {1, 6, 5, -1}, {1, 5, 2, -1}};
-
-static const char *write_file(const char *name, const void *content, size_t length)
-{
-    static char path[1200];
-    snprintf(path, sizeof path, "%s/%s", test_tmp_dir(), name);
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return path;
-    fwrite(content, 1, length ? length : strlen(content), f);
-    fclose(f);
-    return path;
-}
-
-static const char *input_space(const fin_mesh *m)
-{
-    const char *s = json_string_value(json_object_get(m->metadata, "input_space"));
-    return s ? s : "(none)";
-}
 
 static void test_ply_fixtures(void)
 {
@@ -90,7 +68,7 @@ static void test_ply_properties(void)
         "0 1\r\n"
         "7 4 0 1 2 3\r\n"
         "8 3 0 2 3\r\n";
-    const char *path = write_file("hand.ply", text, 0);
+    const char *path = test_write_file("hand.ply", text, 0);
     fin_mesh *m = NULL;
     TEST_OK(fin_ply_read(path, &m));
     TEST_CHECK(m->n_points == 4 && m->n_cells == 2, "%zu points %zu cells", m->n_points, m->n_cells);
@@ -157,7 +135,7 @@ static void test_ply_binary_types(void)
     unsigned char data[1024];
     for (int big = 0; big < 2; big++) {
         size_t n = make_binary(data, big);
-        const char *path = write_file(big ? "be.ply" : "le.ply", data, n);
+        const char *path = test_write_file(big ? "be.ply" : "le.ply", data, n);
         fin_mesh *m = NULL;
         TEST_OK(fin_ply_read(path, &m));
         TEST_CHECK(m->n_points == 6 && m->n_cells == 4, "hexagon -> 4 triangles, got %zu",
@@ -222,48 +200,26 @@ static void test_ply_malformed(void)
          0, FIN_ERR_FORMAT, "line 3: element face before element vertex"},
     };
     fin_log_capture(1);
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        const char *path = write_file(cases[i].name, cases[i].data, cases[i].length);
-        char copy[1200];
-        snprintf(copy, sizeof copy, "%s", path);
-        fin_mesh *m = NULL;
-        long before = fin_alloc_live_blocks();
-        int status = fin_ply_read(copy, &m);
-        const char *message = fin_last_error();
-        TEST_CHECK(status == cases[i].status, "%s: status %d, expected %d (%s)", cases[i].name,
-                   status, cases[i].status, message);
-        TEST_CHECK(m == NULL && fin_alloc_live_blocks() == before, "%s: no mesh, no leak",
-                   cases[i].name);
-        TEST_CHECK(strstr(message, copy) != NULL, "%s: message names the file: %s", cases[i].name,
-                   message);
-        TEST_CHECK(strstr(message, cases[i].place) != NULL, "%s: message '%s' lacks '%s'",
-                   cases[i].name, message, cases[i].place);
-    }
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        TEST_READ_FAILS(fin_ply_read, cases[i].name, cases[i].data, cases[i].length, cases[i].status,
+                        cases[i].place);
     fin_log_capture(0);
+}
+
+/* One try of the torture: read, then free what was read. */
+static int read_and_free(void *path)
+{
+    fin_mesh *m = NULL;
+    int status = fin_ply_read(path, &m);
+    fin_mesh_destroy(&m);
+    return status;
 }
 
 static void test_ply_allocation_torture(void)
 {
     const char *files[] = {FIXTURES "vtk_ascii.ply", FIXTURES "vtk_binary_be.ply"};
-    fin_log_capture(1);
-    for (int f = 0; f < 2; f++) {
-        long before = fin_alloc_live_blocks();
-        int succeeded = 0;
-        for (long n = 0; n < 200 && !succeeded; n++) {
-            fin_mesh *m = NULL;
-            fin_alloc_fail_after(n, 0);
-            int status = fin_ply_read(files[f], &m);
-            fin_alloc_fail_after(-1, 0);
-            succeeded = status == FIN_OK;
-            TEST_CHECK(succeeded || status == FIN_ERR_MEMORY, "%s: allocation %ld gave %d",
-                       files[f], n, status);
-            fin_mesh_destroy(&m);
-            TEST_CHECK(fin_alloc_live_blocks() == before, "%s: leak after failing allocation %ld",
-                       files[f], n);
-        }
-        TEST_CHECK(succeeded, "%s never succeeded", files[f]);
-    }
-    fin_log_capture(0);
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
+        TEST_ALLOC_TORTURE(files[f], 200, read_and_free, (void *)files[f]);
 }
 
 TEST_MAIN(TEST(test_ply_fixtures), TEST(test_ply_properties), TEST(test_ply_binary_types),

@@ -125,20 +125,14 @@ static void test_settings_stage(void)
     TEST_CHECK(rc == 1 && strstr(out, "case.ini: line 2") &&
                    strstr(out, "missing unit: expected a stress such as 13.3 kPa"),
                "bad file: exit %d, output:\n%s", rc, out);
-    rc = test_run(out, sizeof out, "'%s/finesse-settings' json '%s/none.ini'", bin, test_tmp_dir());
-    TEST_CHECK(rc == 1 && strstr(out, "none.ini"), "missing file: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "'%s/finesse-settings' -h", bin);
-    TEST_CHECK(rc == 0 && strstr(out, "usage:"), "-h: exit %d", rc);
-    rc = test_run(out, sizeof out, "'%s/finesse-settings'", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "missing command"), "no command: exit %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 1, "none.ini", "'%s/finesse-settings' json '%s/none.ini'", bin, test_tmp_dir());
+    TEST_RUN_EXPECT(out, sizeof out, 0, "usage:", "'%s/finesse-settings' -h", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "missing command", "'%s/finesse-settings'", bin);
     rc = test_run(out, sizeof out, "'%s/finesse-settings' frobnicate", bin);
     TEST_CHECK(rc == 2, "bad command: exit %d", rc);
-    rc = test_run(out, sizeof out, "'%s/finesse-settings' check", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "needs a case file"), "check without file: exit %d", rc);
-    rc = test_run(out, sizeof out, "'%s/finesse-settings' table --bogus", bin);
-    TEST_CHECK(rc == 2 && strstr(out, "unknown option '--bogus'"), "bad option: exit %d", rc);
-    rc = test_run(out, sizeof out, "'%s/finesse-settings' defaults", bin);
-    TEST_CHECK(rc == 0 && strstr(out, "[enforce]\n"), "defaults: exit %d", rc);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "needs a case file", "'%s/finesse-settings' check", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "unknown option '--bogus'", "'%s/finesse-settings' table --bogus", bin);
+    TEST_RUN_EXPECT(out, sizeof out, 0, "[enforce]\n", "'%s/finesse-settings' defaults", bin);
 }
 
 TEST_MAIN(TEST(test_readme_table_matches_code), TEST(test_readme_fragment_matches_code),

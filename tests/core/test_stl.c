@@ -10,33 +10,13 @@
 #include "log.h"
 #include "mesh.h"
 #include "surface_io.h"
+#include "fixture_surface.h"
 #include "test.h"
 
 #include <stdio.h>
 #include <string.h>
 
 #define FIXTURES "tests/core/fixtures/"
-
-static const double fixture_points[7][3] = {{0, 0, 0}, {1, 0, 0},   {1, 1, 0},     {0, 1, 0},
-                                            {2, 0, 0.5}, {2, 1, 0.25}, {3, 0.5, -0.125}};
-
-static const char *write_file(const char *name, const void *content, size_t length)
-{
-    static char path[1200];
-    snprintf(path, sizeof path, "%s/%s", test_tmp_dir(), name);
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return path;
-    fwrite(content, 1, length ? length : strlen(content), f);
-    fclose(f);
-    return path;
-}
-
-static const char *input_space(const fin_mesh *m)
-{
-    const char *s = json_string_value(json_object_get(m->metadata, "input_space"));
-    return s ? s : "(none)";
-}
 
 /* Index of the fixture point equal to p (x, y negated when ras), or -1. */
 static int fixture_index(const double *p, int ras)
@@ -114,7 +94,7 @@ static void test_stl_binary_solid_header(void)
     const float v[18] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, -0.0f, 1, 0};
     unsigned char data[84 + 100];
     size_t n = make_binary(data, "solid but binary SPACE=RAS", v, 2);
-    const char *path = write_file("solid_binary.stl", data, n);
+    const char *path = test_write_file("solid_binary.stl", data, n);
     char copy[1200];
     snprintf(copy, sizeof copy, "%s", path);
     fin_mesh *m = NULL;
@@ -139,7 +119,7 @@ static void test_stl_ascii_hand_written(void)
         "solid second\n"
         "facet normal 0 0 0 outer loop vertex 1 0 0 vertex 2 0 0 vertex 1 1 0 endloop endfacet\n"
         "endsolid\n";
-    const char *path = write_file("hand.stl", text, 0);
+    const char *path = test_write_file("hand.stl", text, 0);
     char copy[1200];
     snprintf(copy, sizeof copy, "%s", path);
     fin_mesh *m = NULL;
@@ -252,53 +232,26 @@ static void test_stl_malformed(void)
         {"no_solid.stl", "facet normal 0 0 1\n", 0, FIN_ERR_FORMAT, "not an STL file"},
     };
     fin_log_capture(1);
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        const char *path = write_file(cases[i].name, cases[i].data, cases[i].length);
-        char copy[1200];
-        snprintf(copy, sizeof copy, "%s", path);
-        if (cases[i].length == 0 && ((const char *)cases[i].data)[0] == '\0') {
-            FILE *f = fopen(copy, "wb"); /* truly empty */
-            if (f)
-                fclose(f);
-        }
-        fin_mesh *m = NULL;
-        long before = fin_alloc_live_blocks();
-        int status = fin_stl_read(copy, &m);
-        const char *message = fin_last_error();
-        TEST_CHECK(status == cases[i].status, "%s: status %d, expected %d (%s)", cases[i].name,
-                   status, cases[i].status, message);
-        TEST_CHECK(m == NULL && fin_alloc_live_blocks() == before, "%s: no mesh, no leak",
-                   cases[i].name);
-        TEST_CHECK(strstr(message, copy) != NULL, "%s: message names the file: %s", cases[i].name,
-                   message);
-        TEST_CHECK(strstr(message, cases[i].place) != NULL, "%s: message '%s' lacks '%s'",
-                   cases[i].name, message, cases[i].place);
-    }
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        TEST_READ_FAILS(fin_stl_read, cases[i].name, cases[i].data, cases[i].length, cases[i].status,
+                        cases[i].place);
     fin_log_capture(0);
+}
+
+/* One try of the torture: read, then free what was read. */
+static int read_and_free(void *path)
+{
+    fin_mesh *m = NULL;
+    int status = fin_stl_read(path, &m);
+    fin_mesh_destroy(&m);
+    return status;
 }
 
 static void test_stl_allocation_torture(void)
 {
     const char *files[] = {FIXTURES "vtk_ascii.stl", FIXTURES "vtk_binary.stl"};
-    fin_log_capture(1);
-    for (int f = 0; f < 2; f++) {
-        long before = fin_alloc_live_blocks();
-        int succeeded = 0;
-        for (long n = 0; n < 200 && !succeeded; n++) {
-            fin_mesh *m = NULL;
-            fin_alloc_fail_after(n, 0);
-            int status = fin_stl_read(files[f], &m);
-            fin_alloc_fail_after(-1, 0);
-            succeeded = status == FIN_OK;
-            TEST_CHECK(succeeded || status == FIN_ERR_MEMORY, "%s: allocation %ld gave %d",
-                       files[f], n, status);
-            fin_mesh_destroy(&m);
-            TEST_CHECK(fin_alloc_live_blocks() == before, "%s: leak after failing allocation %ld",
-                       files[f], n);
-        }
-        TEST_CHECK(succeeded, "%s never succeeded", files[f]);
-    }
-    fin_log_capture(0);
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
+        TEST_ALLOC_TORTURE(files[f], 200, read_and_free, (void *)files[f]);
 }
 
 TEST_MAIN(TEST(test_stl_fixtures), TEST(test_stl_binary_solid_header),

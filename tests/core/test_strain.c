@@ -22,14 +22,7 @@
 #include <string.h>
 
 static uint64_t rng = 77;
-static double uniform(void)
-{
-    uint64_t z = (rng += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double uniform(void) { return test_uniform(&rng); }
 
 static const double T1[3] = {0.6, 0.0, 0.8}, T2[3] = {0.0, 1.0, 0.0}; /* tilted plane, orthonormal */
 
@@ -49,18 +42,7 @@ static fin_mesh *distorted_plane(int n, int quads)
         }
     fin_mesh_set_points(m, (size_t)(n * n), xyz);
     free(xyz);
-    for (int j = 0; j + 1 < n; j++)
-        for (int i = 0; i + 1 < n; i++) {
-            int64_t a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-            if (quads) {
-                int64_t q[4] = {a, b, c, d};
-                fin_mesh_add_cell(m, FIN_CELL_QUAD, 4, q);
-            } else {
-                int64_t t1[3] = {a, b, c}, t2[3] = {a, c, d};
-                fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t1);
-                fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t2);
-            }
-        }
+    test_grid_cells(m, n, quads);
     return m;
 }
 
@@ -235,37 +217,7 @@ static void test_strain_gauss_points_by_directions(void)
     }
 }
 
-static fin_mesh *sphere(double r, int nlat, int nlon)
-{
-    fin_mesh *m = NULL;
-    fin_mesh_create(&m);
-    size_t n = (size_t)(nlat - 1) * (size_t)nlon + 2;
-    double *xyz = malloc(3 * n * sizeof *xyz);
-    xyz[0] = 0, xyz[1] = 0, xyz[2] = r;
-    for (int i = 1; i < nlat; i++)
-        for (int j = 0; j < nlon; j++) {
-            double th = M_PI * i / nlat, ph = 2 * M_PI * j / nlon;
-            double *p = xyz + 3 * (1 + (size_t)(i - 1) * (size_t)nlon + (size_t)j);
-            p[0] = r * sin(th) * cos(ph), p[1] = r * sin(th) * sin(ph), p[2] = r * cos(th);
-        }
-    xyz[3 * (n - 1)] = 0, xyz[3 * (n - 1) + 1] = 0, xyz[3 * (n - 1) + 2] = -r;
-    fin_mesh_set_points(m, n, xyz);
-    free(xyz);
-    for (int j = 0; j < nlon; j++) {
-        int64_t t[3] = {0, 1 + j, 1 + (j + 1) % nlon};
-        fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t);
-        int64_t base = 1 + (int64_t)(nlat - 2) * nlon;
-        int64_t s[3] = {(int64_t)n - 1, base + (j + 1) % nlon, base + j};
-        fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, s);
-    }
-    for (int i = 1; i + 1 < nlat; i++)
-        for (int j = 0; j < nlon; j++) {
-            int64_t a = 1 + (int64_t)(i - 1) * nlon + j, b = 1 + (int64_t)(i - 1) * nlon + (j + 1) % nlon;
-            int64_t q[4] = {a, a + nlon, b + nlon, b};
-            fin_mesh_add_cell(m, FIN_CELL_QUAD, 4, q);
-        }
-    return m;
-}
+static fin_mesh *sphere(double r, int nlat, int nlon) { return test_uv_sphere(r, nlat, nlon, 0, 1); }
 
 static void test_strain_inflated_sphere(void)
 {

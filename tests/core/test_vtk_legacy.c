@@ -13,6 +13,7 @@
 #include "log.h"
 #include "mesh.h"
 #include "surface_io.h"
+#include "fixture_surface.h"
 #include "test.h"
 
 #include <stdio.h>
@@ -21,24 +22,6 @@
 #include <time.h>
 
 #define FIXTURES "tests/core/fixtures/"
-
-static const double fixture_points[7][3] = {{0, 0, 0}, {1, 0, 0},   {1, 1, 0},     {0, 1, 0},
-                                            {2, 0, 0.5}, {2, 1, 0.25}, {3, 0.5, -0.125}};
-static const int64_t fixture_cells[5][4] = {
-    {0, 1, 2, 3}, {1, 4, 5, -1}, {1, 4, 6, -1}, {1, 6, 5, -1}, {1, 5, 2, -1}};
-
-/* Write @p length bytes (strlen when 0) into a fresh file; returns its path (static). */
-static const char *write_file(const char *name, const char *content, size_t length)
-{
-    static char path[1200];
-    snprintf(path, sizeof path, "%s/%s", test_tmp_dir(), name);
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return path;
-    fwrite(content, 1, length ? length : strlen(content), f);
-    fclose(f);
-    return path;
-}
 
 /* The fixture surface, with x and y negated when @p ras (the file was RAS, read as LPS). */
 static int check_fixture(const fin_mesh *m, int with_disp, int with_thick, const char **why)
@@ -97,12 +80,6 @@ static int check_fixture(const fin_mesh *m, int with_disp, int with_thick, const
                 return 0;
     }
     return 1;
-}
-
-static const char *input_space(const fin_mesh *m)
-{
-    const char *s = json_string_value(json_object_get(m->metadata, "input_space"));
-    return s ? s : "(none)";
 }
 
 /* Negate x, y of points and of 3-component real arrays (undo RAS -> LPS for the comparison). */
@@ -183,7 +160,7 @@ static void test_vtk_grid_types(void)
         "CELL_DATA 3\n"
         "NORMALS n float\n"
         "0 0 1  0 0 2  0 0 3\n";
-    const char *path = write_file("grid.vtk", text, 0);
+    const char *path = test_write_file("grid.vtk", text, 0);
     fin_mesh *m = NULL;
     fin_log_capture(1);
     int status = fin_vtk_legacy_read(path, &m);
@@ -284,7 +261,7 @@ static void test_vtk_attributes(void)
         "1 2 3 4 5 6\n"
         "flags 2 6 unsigned_char\n"
         "0 1 1 0 0 0 1 1 0 1 1 1\n";
-    const char *path = write_file("attributes.vtk", text, 0);
+    const char *path = test_write_file("attributes.vtk", text, 0);
     fin_mesh *m = NULL;
     fin_log_capture(1);
     int status = fin_vtk_legacy_read(path, &m);
@@ -504,24 +481,19 @@ static void test_vtk_malformed(void)
          "byte offset 68: POINTS: value 0 is not finite"},
     };
     fin_log_capture(1);
-    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        const char *path = write_file(cases[i].name, cases[i].text, cases[i].length);
-        char copy[1200];
-        snprintf(copy, sizeof copy, "%s", path);
-        fin_mesh *m = NULL;
-        long before = fin_alloc_live_blocks();
-        int status = fin_vtk_legacy_read(copy, &m);
-        const char *message = fin_last_error();
-        TEST_CHECK(status == cases[i].status, "%s: status %d, expected %d (%s)", cases[i].name,
-                   status, cases[i].status, message);
-        TEST_CHECK(m == NULL && fin_alloc_live_blocks() == before, "%s: no mesh, no leak",
-                   cases[i].name);
-        TEST_CHECK(strstr(message, copy) != NULL, "%s: message names the file: %s", cases[i].name,
-                   message);
-        TEST_CHECK(strstr(message, cases[i].place) != NULL, "%s: message '%s' lacks '%s'",
-                   cases[i].name, message, cases[i].place);
-    }
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+        TEST_READ_FAILS(fin_vtk_legacy_read, cases[i].name, cases[i].text, cases[i].length, cases[i].status,
+                        cases[i].place);
     fin_log_capture(0);
+}
+
+/* One try of the torture: read, then free what was read. */
+static int read_and_free(void *path)
+{
+    fin_mesh *m = NULL;
+    int status = fin_vtk_legacy_read(path, &m);
+    fin_mesh_destroy(&m);
+    return status;
 }
 
 /* Fail every allocation in turn: each failure is reported and nothing leaks. */
@@ -529,25 +501,8 @@ static void test_vtk_allocation_torture(void)
 {
     const char *files[] = {FIXTURES "vtk42_binary.vtk", FIXTURES "vtk51_ascii.vtk",
                            FIXTURES "vtk42_grid_binary.vtk"};
-    fin_log_capture(1);
-    for (size_t f = 0; f < 3; f++) {
-        long before = fin_alloc_live_blocks();
-        int succeeded = 0;
-        for (long n = 0; n < 400 && !succeeded; n++) {
-            fin_mesh *m = NULL;
-            fin_alloc_fail_after(n, 0);
-            int status = fin_vtk_legacy_read(files[f], &m);
-            fin_alloc_fail_after(-1, 0);
-            succeeded = status == FIN_OK;
-            TEST_CHECK(succeeded || status == FIN_ERR_MEMORY, "%s: failing allocation %ld gave %d",
-                       files[f], n, status);
-            fin_mesh_destroy(&m);
-            TEST_CHECK(fin_alloc_live_blocks() == before, "%s: leak after failing allocation %ld",
-                       files[f], n);
-        }
-        TEST_CHECK(succeeded, "%s: never succeeded", files[f]);
-    }
-    fin_log_capture(0);
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
+        TEST_ALLOC_TORTURE(files[f], 400, read_and_free, (void *)files[f]);
 }
 
 static long count_ones(const fin_array *a)

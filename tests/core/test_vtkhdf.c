@@ -13,7 +13,6 @@
 #include "test.h"
 #include "vtkhdf.h"
 
-#include <dirent.h>
 #include <hdf5.h>
 #include <math.h>
 #include <string.h>
@@ -492,20 +491,6 @@ static void test_vtkhdf_malformed(void)
     fin_mesh_destroy(&mesh);
 }
 
-/** Number of entries of @p dir other than . and .. */
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    int n = 0;
-    if (!d)
-        return -1;
-    for (struct dirent *e; (e = readdir(d));)
-        if (strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, ".."))
-            n++;
-    closedir(d);
-    return n;
-}
-
 static void test_vtkhdf_atomic(void)
 {
     fin_mesh *mesh = NULL;
@@ -516,17 +501,17 @@ static void test_vtkhdf_atomic(void)
     snprintf(path, sizeof path, "%s/no/such/dir/out.vtkhdf", dir);
     TEST_CHECK(fin_vtkhdf_write(mesh, path, FIN_SPACE_LPS) == FIN_ERR_IO, "non-existent folder");
     TEST_CHECK(strstr(fin_last_error(), path), "message names the file: %s", fin_last_error());
-    TEST_CHECK(count_entries(dir) == 0, "nothing left behind");
+    TEST_CHECK(test_count_entries(dir) == 0, "nothing left behind");
     /* a NaN is refused before anything is created */
     snprintf(path, sizeof path, "%s/nan.vtkhdf", dir);
     mesh->points[4] = NAN;
     TEST_CHECK(fin_vtkhdf_write(mesh, path, FIN_SPACE_LPS) == FIN_ERR_INPUT, "NaN point refused");
     TEST_CHECK(strstr(fin_last_error(), "point 1"), "names the point: %s", fin_last_error());
-    TEST_CHECK(count_entries(dir) == 0, "nothing written for a NaN mesh");
+    TEST_CHECK(test_count_entries(dir) == 0, "nothing written for a NaN mesh");
     mesh->points[4] = 2.0;
     fin_mesh_point_array(mesh, "weight")->reals[2] = INFINITY;
     TEST_CHECK(fin_vtkhdf_write(mesh, path, FIN_SPACE_LPS) == FIN_ERR_INPUT, "Inf value refused");
-    TEST_CHECK(count_entries(dir) == 0, "nothing written for an Inf array");
+    TEST_CHECK(test_count_entries(dir) == 0, "nothing written for an Inf array");
     fin_mesh_point_array(mesh, "weight")->reals[2] = 0.2;
     /* a failure in the middle of writing (a name HDF5 cannot hold) removes the
      * temporary and leaves an existing file as it was */
@@ -536,7 +521,7 @@ static void test_vtkhdf_atomic(void)
     TEST_OK(fin_mesh_add_cell_array(mesh, "a/b", FIN_ARRAY_INT, 1, &bad));
     TEST_CHECK(fin_vtkhdf_write(mesh, path, FIN_SPACE_LPS) == FIN_ERR_INPUT, "slash in a name");
     TEST_CHECK(strstr(fin_last_error(), "a/b"), "names the array: %s", fin_last_error());
-    TEST_CHECK(count_entries(dir) == 1, "only the old file remains, no temporary");
+    TEST_CHECK(test_count_entries(dir) == 1, "only the old file remains, no temporary");
     fin_mesh *back = NULL;
     TEST_OK(fin_vtkhdf_read(path, &back));
     TEST_CHECK(back->cell_data.count == 3, "old file intact");
@@ -580,7 +565,7 @@ static void test_vtkhdf_allocation_torture(void)
         TEST_CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0, "HDF5 objects left open at %ld", n);
     }
     TEST_CHECK(read_ok && write_ok, "the torture loop reached a successful read and write");
-    TEST_CHECK(count_entries(dir) == 1, "no temporaries left behind");
+    TEST_CHECK(test_count_entries(dir) == 1, "no temporaries left behind");
     fin_log_capture(0);
     fin_mesh_destroy(&mesh);
 }
@@ -619,7 +604,7 @@ static void test_surface_io_dispatch(void)
     snprintf(path, sizeof path, "%s/noextension", dir);
     TEST_CHECK(fin_mesh_read(path, &back) == FIN_ERR_USAGE, "no extension");
     fin_log_capture(0);
-    TEST_CHECK(count_entries(dir) == 4, "only the four good files were written");
+    TEST_CHECK(test_count_entries(dir) == 4, "only the four good files were written");
     fin_mesh_destroy(&mesh);
 }
 

@@ -14,35 +14,13 @@
 #include "log.h"
 #include "mesh.h"
 #include "surface_io.h"
+#include "fixture_surface.h"
 #include "test.h"
 
 #include <stdio.h>
 #include <string.h>
 
 #define FIXTURES "tests/core/fixtures/"
-
-static const double fixture_points[7][3] = {{0, 0, 0}, {1, 0, 0},   {1, 1, 0},     {0, 1, 0},
-                                            {2, 0, 0.5}, {2, 1, 0.25}, {3, 0.5, -0.125}};
-static const int64_t fixture_cells[5][4] = {
-    {0, 1, 2, 3}, {1, 4, 5, -1}, {1, 4, 6, -1}, {1, 6, 5, -1}, {1, 5, 2, -1}};
-
-static const char *write_file(const char *name, const void *content, size_t length)
-{
-    static char path[1200];
-    snprintf(path, sizeof path, "%s/%s", test_tmp_dir(), name);
-    FILE *f = fopen(path, "wb");
-    if (!f)
-        return path;
-    fwrite(content, 1, length ? length : strlen(content), f);
-    fclose(f);
-    return path;
-}
-
-static const char *input_space(const fin_mesh *m)
-{
-    const char *s = json_string_value(json_object_get(m->metadata, "input_space"));
-    return s ? s : "(none)";
-}
 
 /* The fixture surface (x, y negated when the file said RAS). */
 static int check_fixture(const fin_mesh *m, int ras, const char **why)
@@ -162,7 +140,7 @@ static void test_vtp_pieces(void)
         "  </Piece>\n"
         " </PolyData>\n"
         "</VTKFile>\n";
-    const char *path = write_file("pieces.vtp", text, 0);
+    const char *path = test_write_file("pieces.vtp", text, 0);
     fin_mesh *m = NULL;
     fin_log_capture(1);
     int status = fin_vtp_read(path, &m);
@@ -246,19 +224,7 @@ struct bad_case {
 
 static void check_bad(const struct bad_case *c)
 {
-    const char *path = write_file(c->name, c->text, c->length);
-    char copy[1200];
-    snprintf(copy, sizeof copy, "%s", path);
-    fin_mesh *m = NULL;
-    long before = fin_alloc_live_blocks();
-    int status = fin_vtp_read(copy, &m);
-    const char *message = fin_last_error();
-    TEST_CHECK(status == c->status, "%s: status %d, expected %d (%s)", c->name, status, c->status,
-               message);
-    TEST_CHECK(m == NULL && fin_alloc_live_blocks() == before, "%s: no mesh, no leak", c->name);
-    TEST_CHECK(strstr(message, copy) != NULL, "%s: message names the file: %s", c->name, message);
-    TEST_CHECK(strstr(message, c->place) != NULL, "%s: message '%s' lacks '%s'", c->name, message,
-               c->place);
+    TEST_READ_FAILS(fin_vtp_read, c->name, c->text, c->length, c->status, c->place);
 }
 
 static char *dup(const char *text)
@@ -406,29 +372,21 @@ static void test_vtp_malformed(void)
 #undef ADD
 }
 
+/* One try of the torture: read, then free what was read. */
+static int read_and_free(void *path)
+{
+    fin_mesh *m = NULL;
+    int status = fin_vtp_read(path, &m);
+    fin_mesh_destroy(&m);
+    return status;
+}
+
 static void test_vtp_allocation_torture(void)
 {
     const char *files[] = {FIXTURES "vtk_appended_base64_zlib_bigendian.vtp",
                            FIXTURES "vtk_ascii.vtp", FIXTURES "vtk_strips_binary.vtp"};
-    fin_log_capture(1);
-    for (int f = 0; f < 3; f++) {
-        long before = fin_alloc_live_blocks();
-        int succeeded = 0;
-        for (long n = 0; n < 400 && !succeeded; n++) {
-            fin_mesh *m = NULL;
-            fin_alloc_fail_after(n, 0);
-            int status = fin_vtp_read(files[f], &m);
-            fin_alloc_fail_after(-1, 0);
-            succeeded = status == FIN_OK;
-            TEST_CHECK(succeeded || status == FIN_ERR_MEMORY, "%s: allocation %ld gave %d",
-                       files[f], n, status);
-            fin_mesh_destroy(&m);
-            TEST_CHECK(fin_alloc_live_blocks() == before, "%s: leak after failing allocation %ld",
-                       files[f], n);
-        }
-        TEST_CHECK(succeeded, "%s never succeeded", files[f]);
-    }
-    fin_log_capture(0);
+    for (size_t f = 0; f < sizeof files / sizeof files[0]; f++)
+        TEST_ALLOC_TORTURE(files[f], 400, read_and_free, (void *)files[f]);
 }
 
 TEST_MAIN(TEST(test_vtp_fixtures), TEST(test_vtp_pieces), TEST(test_base64),

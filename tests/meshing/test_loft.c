@@ -326,6 +326,17 @@ static void test_tags(void)
     fin_mesh_destroy(&mesh);
 }
 
+/* TC3's closed annulus and free edge as curves @p a, @p f with the commissures
+ * located on them (@p sA, @p sF: arc lengths, in matching order). */
+static int tc3_curves(const fin_synth_case *sc, fin_curve **a, fin_curve **f, double sA[2], double sF[2])
+{
+    FIN_CALL(fin_curve_create(sc->annulus[0].points, sc->annulus[0].n, 1, "a", a));
+    FIN_CALL(fin_curve_create(sc->free_edge[0].points, sc->free_edge[0].n, 1, "f", f));
+    FIN_CALL(fin_commissures_locate(*a, sc->commissures, 2, NULL, 0.1, "a", sA));
+    FIN_CALL(fin_commissures_locate(*f, sc->commissures_free_edge, 2, NULL, 0.1, "f", sF));
+    return fin_commissures_order(*a, sA, NULL, *f, sF, NULL, 2, NULL);
+}
+
 /* Import of a lofted mesh tags the same annulus and free-edge nodes, and the
  * leaflets nearly the same (cells at the seams may go either way). */
 static void test_import_matches_loft(void)
@@ -341,12 +352,8 @@ static void test_import_matches_loft(void)
     fin_mesh_remove_point_array(copy, "free_edge");
     fin_mesh_remove_cell_array(copy, "leaflet");
     fin_curve *a = NULL, *f = NULL;
-    TEST_OK(fin_curve_create(sc->annulus[0].points, sc->annulus[0].n, 1, "a", &a));
-    TEST_OK(fin_curve_create(sc->free_edge[0].points, sc->free_edge[0].n, 1, "f", &f));
     double sA[2], sF[2];
-    TEST_OK(fin_commissures_locate(a, sc->commissures, 2, NULL, 0.1, "a", sA));
-    TEST_OK(fin_commissures_locate(f, sc->commissures_free_edge, 2, NULL, 0.1, "f", sF));
-    TEST_OK(fin_commissures_order(a, sA, NULL, f, sF, NULL, 2, NULL));
+    TEST_OK(tc3_curves(sc, &a, &f, sA, sF));
     fin_loft_settings s;
     fin_loft_settings_default(&s);
     TEST_OK(fin_tags_import(copy, a, f, sA, sF, 2, 0.01, &s));
@@ -500,12 +507,8 @@ static void test_smoothing(void)
     fin_curve *a = NULL, *f = NULL;
     TEST_OK(fin_synth_params_default(3, &p));
     TEST_OK(fin_synth_build(&p, &sc));
-    TEST_OK(fin_curve_create(sc->annulus[0].points, sc->annulus[0].n, 1, "a", &a));
-    TEST_OK(fin_curve_create(sc->free_edge[0].points, sc->free_edge[0].n, 1, "f", &f));
     double sA[2], sF[2];
-    TEST_OK(fin_commissures_locate(a, sc->commissures, 2, NULL, 0.1, "a", sA));
-    TEST_OK(fin_commissures_locate(f, sc->commissures_free_edge, 2, NULL, 0.1, "f", sF));
-    TEST_OK(fin_commissures_order(a, sA, NULL, f, sF, NULL, 2, NULL));
+    TEST_OK(tc3_curves(sc, &a, &f, sA, sF));
     fin_loft_settings s;
     fin_loft_settings_default(&s);
     TEST_OK(fin_loft_valve(a, f, sA, sF, 2, &s, &plain));

@@ -21,6 +21,25 @@ static size_t count_ones(const fin_array *a)
     return n;
 }
 
+/* finesse-loft --import of the case folder @p d's reference surface and curves into @p o. */
+static int run_import(const char *d, const char *o)
+{
+    return test_run(out, sizeof out,
+                    "%s/finesse-loft --import %s/reference.vtk --annulus %s/annulus_diastole.mrk.json "
+                    "--free-edge %s/free_edge_diastole.mrk.json --commissures %s/commissures.mrk.json "
+                    "--commissures %s/commissures_free_edge.mrk.json -o %s",
+                    test_bin_dir(), d, d, d, d, d, o);
+}
+
+/* finesse-annulus on the tagged mesh @p o with the case folder @p d's curves into @p disp. */
+static int run_annulus(const char *d, const char *o, const char *disp)
+{
+    return test_run(out, sizeof out,
+                    "%s/finesse-annulus --mesh %s --diastolic %s/annulus_diastole.mrk.json --systolic "
+                    "%s/annulus_systole.mrk.json --commissures %s/commissures.mrk.json -o %s",
+                    test_bin_dir(), o, d, d, d, disp);
+}
+
 /* The healthy Texas TriValve case: import tags and annular displacement. */
 static void test_real_data(void)
 {
@@ -31,11 +50,7 @@ static void test_real_data(void)
     }
     char o[600];
     snprintf(o, sizeof o, "%s/healthy.vtkhdf", test_tmp_dir());
-    int rc = test_run(out, sizeof out,
-                      "%s/finesse-loft --import %s/reference.vtk --annulus %s/annulus_diastole.mrk.json "
-                      "--free-edge %s/free_edge_diastole.mrk.json --commissures %s/commissures.mrk.json "
-                      "--commissures %s/commissures_free_edge.mrk.json -o %s",
-                      test_bin_dir(), d, d, d, d, d, o);
+    int rc = run_import(d, o);
     TEST_CHECK(rc == 0, "import exit %d: %s", rc, out);
     /* the file's own NSET-derived tags: 244 annulus and 364 free-edge nodes, all matched */
     TEST_CHECK(strstr(out, "annulus agrees with the input file's own tags at 8587 of 8587") &&
@@ -52,10 +67,7 @@ static void test_real_data(void)
     fin_mesh_destroy(&mesh);
     char disp[700];
     snprintf(disp, sizeof disp, "%s/healthy_disp.vtkhdf", test_tmp_dir());
-    rc = test_run(out, sizeof out,
-                  "%s/finesse-annulus --mesh %s --diastolic %s/annulus_diastole.mrk.json --systolic "
-                  "%s/annulus_systole.mrk.json --commissures %s/commissures.mrk.json -o %s",
-                  test_bin_dir(), o, d, d, d, disp);
+    rc = run_annulus(d, o, disp);
     TEST_CHECK(rc == 0, "annulus exit %d: %s", rc, out);
     TEST_OK(fin_mesh_read(disp, &mesh));
     json_t *info = json_object_get(mesh->metadata, "annulus");
@@ -81,21 +93,14 @@ static void test_real_data_diseased(void)
     }
     char o[600];
     snprintf(o, sizeof o, "%s/diseased.vtkhdf", test_tmp_dir());
-    int rc = test_run(out, sizeof out,
-                      "%s/finesse-loft --import %s/reference.vtk --annulus %s/annulus_diastole.mrk.json "
-                      "--free-edge %s/free_edge_diastole.mrk.json --commissures %s/commissures.mrk.json "
-                      "--commissures %s/commissures_free_edge.mrk.json -o %s",
-                      test_bin_dir(), d, d, d, d, d, o);
+    int rc = run_import(d, o);
     TEST_CHECK(rc == 0, "import exit %d: %s", rc, out);
     TEST_CHECK(strstr(out, "annulus agrees with the input file's own tags at 10883 of 10883") &&
                    strstr(out, "free_edge agrees with the input file's own tags at 10883 of 10883"),
                "boundary tags: %s", out);
     char disp[700];
     snprintf(disp, sizeof disp, "%s/diseased_disp.vtkhdf", test_tmp_dir());
-    rc = test_run(out, sizeof out,
-                  "%s/finesse-annulus --mesh %s --diastolic %s/annulus_diastole.mrk.json --systolic "
-                  "%s/annulus_systole.mrk.json --commissures %s/commissures.mrk.json -o %s",
-                  test_bin_dir(), o, d, d, d, disp);
+    rc = run_annulus(d, o, disp);
     TEST_CHECK(rc == 0, "annulus exit %d: %s", rc, out);
     fin_mesh *mesh = NULL;
     TEST_OK(fin_mesh_read(disp, &mesh));

@@ -26,14 +26,7 @@
 
 /* --- deterministic random numbers (splitmix64) ------------------------------ */
 static uint64_t rng_state;
-static double uniform(void)
-{
-    uint64_t z = (rng_state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double uniform(void) { return test_uniform(&rng_state); }
 static double normal_deviate(void)
 {
     double u = uniform(), v = uniform();
@@ -298,18 +291,9 @@ static void test_bldm_wavy_ties(void)
 static void test_bldm_real_valve(void)
 {
     char ref[512], tgt[512];
-    const char *found = test_shared_data("texas-trivalve-1.1/healthy/reference.vtk");
-    if (!found) {
-        test_skip("texas-trivalve-1.1 data not found");
+    if (!test_shared_data_copy("texas-trivalve-1.1/healthy/reference.vtk", ref, sizeof ref) ||
+        !test_shared_data_copy("texas-trivalve-1.1/healthy/target.vtk", tgt, sizeof tgt))
         return;
-    }
-    snprintf(ref, sizeof ref, "%s", found); /* test_shared_data reuses its buffer */
-    found = test_shared_data("texas-trivalve-1.1/healthy/target.vtk");
-    if (!found) {
-        test_skip("texas-trivalve-1.1 data not found");
-        return;
-    }
-    snprintf(tgt, sizeof tgt, "%s", found);
     fin_mesh *fe = NULL, *target = NULL;
     TEST_OK(fin_mesh_read(ref, &fe));
     TEST_OK(fin_mesh_read(tgt, &target));
@@ -323,36 +307,7 @@ static void test_bldm_real_valve(void)
 /* UV sphere of radius r, nlat x nlon, as triangles. */
 static fin_mesh *sphere(double r, int nlat, int nlon, double phase)
 {
-    fin_mesh *m = NULL;
-    fin_mesh_create(&m);
-    size_t n = (size_t)(nlat - 1) * (size_t)nlon + 2;
-    double *xyz = malloc(3 * n * sizeof *xyz);
-    xyz[0] = 0, xyz[1] = 0, xyz[2] = r;
-    for (int i = 1; i < nlat; i++)
-        for (int j = 0; j < nlon; j++) {
-            double th = M_PI * i / nlat, ph = 2 * M_PI * (j + phase) / nlon;
-            double *p = xyz + 3 * (1 + (size_t)(i - 1) * (size_t)nlon + (size_t)j);
-            p[0] = r * sin(th) * cos(ph), p[1] = r * sin(th) * sin(ph), p[2] = r * cos(th);
-        }
-    xyz[3 * (n - 1)] = 0, xyz[3 * (n - 1) + 1] = 0, xyz[3 * (n - 1) + 2] = -r;
-    fin_mesh_set_points(m, n, xyz);
-    free(xyz);
-    for (int j = 0; j < nlon; j++) {
-        int64_t t[3] = {0, 1 + j, 1 + (j + 1) % nlon};
-        fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t);
-        int64_t base = 1 + (int64_t)(nlat - 2) * nlon;
-        int64_t s[3] = {(int64_t)n - 1, base + (j + 1) % nlon, base + j};
-        fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, s);
-    }
-    for (int i = 1; i + 1 < nlat; i++)
-        for (int j = 0; j < nlon; j++) {
-            int64_t a = 1 + (int64_t)(i - 1) * nlon + j, b = 1 + (int64_t)(i - 1) * nlon + (j + 1) % nlon;
-            int64_t c = b + nlon, d = a + nlon;
-            int64_t t1[3] = {a, d, c}, t2[3] = {a, c, b};
-            fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t1);
-            fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t2);
-        }
-    return m;
+    return test_uv_sphere(r, nlat, nlon, phase, 0);
 }
 
 /*
@@ -457,36 +412,27 @@ static void test_bldm_bad_inputs(void)
 }
 
 /* Fail the n-th allocation for every n: each failure is reported and nothing leaks. */
+/* One try of the torture: the BLDM of surfaces[0] to surfaces[1], then its result freed. */
+static int compute_and_free(void *surfaces)
+{
+    const fin_mesh *const *s = surfaces;
+    fin_bldm_result r;
+    int status = fin_bldm_compute(s[0], s[0]->points, NULL, s[1], s[1]->points, NULL, &r);
+    if (status == FIN_OK)
+        fin_bldm_result_free(&r);
+    return status;
+}
+
 static void test_bldm_allocation_torture(void)
 {
     rng_state = 5;
     fin_mesh *fe = grid_surface(8, 7, 3, 3, 0.3, 0.5, 1, 0.1), *target = grid_surface(9, 9, 3, 3, 0.3, 0.5, 0, 0);
     omp_set_num_threads(1); /* the failure counter is not meant for threads */
-    long before = fin_alloc_live_blocks();
-    int succeeded = 0;
-    fin_log_capture(1);
-    for (long n = 0; n < 400 && !succeeded; n++) {
-        fin_bldm_result r;
-        fin_alloc_fail_after(n, 0);
-        int status = fin_bldm_compute(fe, fe->points, NULL, target, target->points, NULL, &r);
-        fin_alloc_fail_after(-1, 0);
-        if (status == FIN_OK) {
-            succeeded = 1;
-            fin_bldm_result_free(&r);
-        } else if (status != FIN_ERR_MEMORY) {
-            fin_log_capture(0);
-            TEST_CHECK(0, "allocation %ld: status %d (%s)", n, status, fin_last_error());
-        }
-        if (fin_alloc_live_blocks() != before) {
-            fin_log_capture(0);
-            TEST_CHECK(0, "leak after failing allocation %ld", n);
-        }
-    }
-    fin_log_capture(0);
+    const fin_mesh *surfaces[2] = {fe, target};
+    TEST_ALLOC_TORTURE("fin_bldm_compute", 400, compute_and_free, surfaces);
     omp_set_num_threads(omp_get_num_procs());
     fin_mesh_destroy(&fe);
     fin_mesh_destroy(&target);
-    TEST_CHECK(succeeded, "completes once allocations succeed");
 }
 
 TEST_MAIN(TEST(test_bldm_allocation_torture), TEST(test_bldm_random_surfaces), TEST(test_bldm_wavy_ties), TEST(test_bldm_real_valve),

@@ -34,18 +34,7 @@ static fin_mesh *grid(int n, int quads, double jitter)
             xyz[3 * (j * n + i)] = i + dx, xyz[3 * (j * n + i) + 1] = j + dy, xyz[3 * (j * n + i) + 2] = 0;
         }
     fin_mesh_set_points(m, (size_t)(n * n), xyz);
-    for (int j = 0; j + 1 < n; j++)
-        for (int i = 0; i + 1 < n; i++) {
-            int64_t a = j * n + i, b = a + 1, c = a + n + 1, d = a + n;
-            if (quads) {
-                int64_t q[4] = {a, b, c, d};
-                fin_mesh_add_cell(m, FIN_CELL_QUAD, 4, q);
-            } else {
-                int64_t t1[3] = {a, b, c}, t2[3] = {a, c, d};
-                fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t1);
-                fin_mesh_add_cell(m, FIN_CELL_TRIANGLE, 3, t2);
-            }
-        }
+    test_grid_cells(m, n, quads);
     return m;
 }
 
@@ -73,6 +62,20 @@ static double number(json_t *root, const char *path)
 }
 
 static char out[8192];
+
+/* The bad inputs both stages must refuse: DIR/empty.vtk (no points) and DIR/nan.vtk
+ * (a NaN displacement); their paths go to @p empty and @p nan_path (@p size bytes each). */
+static void write_bad_inputs(const char *dir, char *empty, char *nan_path, size_t size)
+{
+    snprintf(empty, size, "%s", test_write_file_in(dir, "empty.vtk",
+                                                   "# vtk DataFile Version 4.2\nempty\nASCII\nDATASET POLYDATA\n"
+                                                   "POINTS 0 double\nPOLYGONS 0 0\n", 0));
+    snprintf(nan_path, size, "%s", test_write_file_in(dir, "nan.vtk",
+                                                      "# vtk DataFile Version 4.2\nnan\nASCII\nDATASET POLYDATA\n"
+                                                      "POINTS 3 double\n0 0 0 1 0 0 0 1 0\nPOLYGONS 1 4\n3 0 1 2\n"
+                                                      "POINT_DATA 3\nVECTORS displacement double\n0 0 0 nan 0 0 0 0 0\n",
+                                                      0));
+}
 
 static void test_bldm_stage(void)
 {
@@ -121,45 +124,26 @@ static void test_bldm_stage(void)
 
     /* bad inputs: nothing written */
     char empty[512], nan_path[512], bad_out[512];
-    snprintf(empty, sizeof empty, "%s/empty.vtk", dir);
-    snprintf(nan_path, sizeof nan_path, "%s/nan.vtk", dir);
     snprintf(bad_out, sizeof bad_out, "%s/bad.vtkhdf", dir);
-    FILE *f = fopen(empty, "w");
-    fprintf(f, "# vtk DataFile Version 4.2\nempty\nASCII\nDATASET POLYDATA\nPOINTS 0 double\nPOLYGONS 0 0\n");
-    fclose(f);
-    f = fopen(nan_path, "w");
-    fprintf(f, "# vtk DataFile Version 4.2\nnan\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1 0 0 0 1 0\n"
-               "POLYGONS 1 4\n3 0 1 2\nPOINT_DATA 3\nVECTORS displacement double\n0 0 0 nan 0 0 0 0 0\n");
-    fclose(f);
+    write_bad_inputs(dir, empty, nan_path, sizeof empty);
     rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s -o %s", bin, empty, target_path, bad_out);
     TEST_CHECK(rc == 1 && strstr(out, "error") && !test_file_exists(bad_out), "empty FE: exit %d: %s", rc, out);
     rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s -o %s", bin, fe_path, nan_path, bad_out);
     TEST_CHECK(rc == 1 && strstr(out, "nan.vtk") && !test_file_exists(bad_out), "NaN target: exit %d: %s", rc, out);
     rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s/missing.vtk -o %s", bin, fe_path, dir, bad_out);
     TEST_CHECK(rc == 1 && strstr(out, "missing.vtk") && !test_file_exists(bad_out), "missing: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s", bin, fe_path, target_path);
-    TEST_CHECK(rc == 2 && strstr(out, "-o"), "no -o: exit %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "-o", "%s/finesse-bldm %s %s", bin, fe_path, target_path);
     rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s -o %s --bogus", bin, fe_path, target_path, bad_out);
     TEST_CHECK(rc == 2 && strstr(out, "--bogus") && !test_file_exists(bad_out), "bad option: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s/finesse-bldm -h", bin);
-    TEST_CHECK(rc == 0 && strstr(out, "usage"), "help: %s", out);
+    TEST_RUN_EXPECT(out, sizeof out, 0, "usage", "%s/finesse-bldm -h", bin);
 }
 
 static void test_bldm_stage_real_valve(void)
 {
     char ref[512], tgt[512];
-    const char *found = test_shared_data("texas-trivalve-1.1/healthy/reference.vtk");
-    if (!found) {
-        test_skip("texas-trivalve-1.1 data not found");
+    if (!test_shared_data_copy("texas-trivalve-1.1/healthy/reference.vtk", ref, sizeof ref) ||
+        !test_shared_data_copy("texas-trivalve-1.1/healthy/target.vtk", tgt, sizeof tgt))
         return;
-    }
-    snprintf(ref, sizeof ref, "%s", found); /* test_shared_data reuses its buffer */
-    found = test_shared_data("texas-trivalve-1.1/healthy/target.vtk");
-    if (!found) {
-        test_skip("texas-trivalve-1.1 data not found");
-        return;
-    }
-    snprintf(tgt, sizeof tgt, "%s", found);
     char result[512], summary[512];
     snprintf(result, sizeof result, "%s/valve.vtkhdf", test_tmp_dir());
     snprintf(summary, sizeof summary, "%s/valve.json", test_tmp_dir());
@@ -270,23 +254,14 @@ static void test_strain_stage(void)
     TEST_CHECK(rc == 1 && strstr(out, "reference.vtkhdf") && !test_file_exists(bad_out), "truth without strain: %d: %s",
                rc, out);
     char empty[512], nan_path[512];
-    snprintf(empty, sizeof empty, "%s/empty.vtk", dir);
-    snprintf(nan_path, sizeof nan_path, "%s/nan.vtk", dir);
-    FILE *f = fopen(empty, "w");
-    fprintf(f, "# vtk DataFile Version 4.2\nempty\nASCII\nDATASET POLYDATA\nPOINTS 0 double\nPOLYGONS 0 0\n");
-    fclose(f);
-    f = fopen(nan_path, "w");
-    fprintf(f, "# vtk DataFile Version 4.2\nnan\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1 0 0 0 1 0\n"
-               "POLYGONS 1 4\n3 0 1 2\nPOINT_DATA 3\nVECTORS displacement double\n0 0 0 nan 0 0 0 0 0\n");
-    fclose(f);
+    write_bad_inputs(dir, empty, nan_path, sizeof empty);
     rc = test_run(out, sizeof out, "%s/finesse-strain - %s -o %s", bin, empty, bad_out);
     TEST_CHECK(rc == 1 && strstr(out, "empty.vtk") && !test_file_exists(bad_out), "empty: exit %d: %s", rc, out);
     rc = test_run(out, sizeof out, "%s/finesse-strain - %s -o %s", bin, nan_path, bad_out);
     TEST_CHECK(rc == 1 && strstr(out, "nan.vtk") && !test_file_exists(bad_out), "NaN: exit %d: %s", rc, out);
     rc = test_run(out, sizeof out, "%s/finesse-strain %s/result.vtkhdf -o %s", bin, dir, bad_out);
     TEST_CHECK(rc == 2, "one input: exit %d", rc);
-    rc = test_run(out, sizeof out, "%s/finesse-strain -h", bin);
-    TEST_CHECK(rc == 0 && strstr(out, "usage"), "help");
+    TEST_RUN_EXPECT(out, sizeof out, 0, "usage", "%s/finesse-strain -h", bin);
 }
 
 TEST_MAIN(TEST(test_bldm_stage), TEST(test_bldm_stage_real_valve), TEST(test_strain_stage))

@@ -570,6 +570,21 @@ static void test_bad_inputs(void)
     fin_mesh_destroy(&empty);
 }
 
+/* One try of the torture: a figure with the shared renderer, then the image freed. */
+struct figure_try {
+    const fin_mesh *mesh;
+    const fin_render_options *options;
+};
+
+static int render_and_free(void *context)
+{
+    const struct figure_try *t = context;
+    fin_image *image = NULL;
+    int status = fin_render_figure(renderer, t->mesh, t->options, &image, NULL);
+    fin_image_destroy(&image);
+    return status;
+}
+
 /* Fail the n-th allocation for every n: a clean error and no leak each time. */
 static void test_allocation_torture(void)
 {
@@ -593,22 +608,9 @@ static void test_allocation_torture(void)
     fin_image *image = NULL;
     TEST_OK(fin_render_figure(renderer, mesh, &o, &image, NULL)); /* context and font exist now */
     fin_image_destroy(&image);
-    long before = fin_alloc_live_blocks();
-    fin_log_capture(1);
-    int done = 0;
-    for (long n = 0; n < 400 && !done; n++) {
-        fin_alloc_fail_after(n, 0);
-        int status = fin_render_figure(renderer, mesh, &o, &image, NULL);
-        fin_alloc_fail_after(-1, 0);
-        done = status == FIN_OK;
-        TEST_CHECK(done || status == FIN_ERR_MEMORY, "allocation %ld: status %d (%s)", n, status,
-                   fin_last_error());
-        fin_image_destroy(&image);
-        TEST_CHECK(fin_alloc_live_blocks() == before, "leak after failing allocation %ld", n);
-    }
-    fin_log_capture(0);
+    struct figure_try attempt = {mesh, &o};
+    TEST_ALLOC_TORTURE("fin_render_figure", 400, render_and_free, &attempt);
     fin_mesh_destroy(&target);
-    TEST_CHECK(done, "the figure never succeeded");
     fin_mesh_destroy(&mesh);
 }
 
@@ -639,16 +641,11 @@ static void test_stage(void)
     TEST_OK(fin_png_read(output, &image));
     TEST_CHECK(image->width == 400 && image->height == 300, "size %dx%d", image->width, image->height);
     fin_image_destroy(&image);
-    rc = test_run(out, sizeof out, "%s %s -o %s --field nope -q", stage, input, output);
-    TEST_CHECK(rc == 2 && strstr(out, "'nope'"), "missing field: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s %s -o %s --size 0x100", stage, input, output);
-    TEST_CHECK(rc == 2 && strstr(out, "size"), "size 0: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s %s -o %s --range 2:1", stage, input, output);
-    TEST_CHECK(rc == 2 && strstr(out, "range"), "bad range: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s %s/none.vtk -o %s", stage, test_tmp_dir(), output);
-    TEST_CHECK(rc == 1 && strstr(out, "none.vtk"), "missing input: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s %s -o /nonexistent-folder/f.png", stage, input);
-    TEST_CHECK(rc == 1 && strstr(out, "/nonexistent-folder"), "unwritable output: exit %d: %s", rc, out);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "'nope'", "%s %s -o %s --field nope -q", stage, input, output);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "size", "%s %s -o %s --size 0x100", stage, input, output);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "range", "%s %s -o %s --range 2:1", stage, input, output);
+    TEST_RUN_EXPECT(out, sizeof out, 1, "none.vtk", "%s %s/none.vtk -o %s", stage, test_tmp_dir(), output);
+    TEST_RUN_EXPECT(out, sizeof out, 1, "/nonexistent-folder", "%s %s -o /nonexistent-folder/f.png", stage, input);
     /* a mesh file with points and no cells */
     fin_mesh *empty = NULL;
     const double xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
@@ -658,13 +655,10 @@ static void test_stage(void)
     int written = fin_mesh_write(empty, input, FIN_SPACE_LPS);
     fin_mesh_destroy(&empty);
     if (written == FIN_OK) {
-        rc = test_run(out, sizeof out, "%s %s -o %s", stage, input, output);
-        TEST_CHECK(rc == 1 && strstr(out, "nothing to draw"), "empty mesh: exit %d: %s", rc, out);
+        TEST_RUN_EXPECT(out, sizeof out, 1, "nothing to draw", "%s %s -o %s", stage, input, output);
     }
-    rc = test_run(out, sizeof out, "%s %s", stage, input);
-    TEST_CHECK(rc == 2 && strstr(out, "-o"), "no output named: exit %d: %s", rc, out);
-    rc = test_run(out, sizeof out, "%s --help", stage);
-    TEST_CHECK(rc == 0 && strstr(out, "--view"), "help: exit %d", rc);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "-o", "%s %s", stage, input);
+    TEST_RUN_EXPECT(out, sizeof out, 0, "--view", "%s --help", stage);
 }
 
 /* A real valve mesh (Texas TriValve 1.1, when ../shared/data is there): the atrial
