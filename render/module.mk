@@ -1,3 +1,3 @@
 # render/: finesse-render (OSMesa, off-screen).
 # A stage is listed here once its <stage>.c exists.
-render_STAGES := render
+render_STAGES := render report

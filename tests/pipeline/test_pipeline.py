@@ -1,0 +1,192 @@
+#!/usr/bin/python3
+"""tests/pipeline/test_pipeline.py: the per-case chain (pipeline/case.mk), the summary,
+the nightly batch and finesse-report's CSV (issue 9).
+
+Uses a tiny tc1 case (4 mm elements: ~40 nodes, a forward run well under 2 s) in a
+temporary folder.  The stage binaries are FINESSE_BIN (default bin/); make is told
+(-o) to treat them as up to date so that the test never rebuilds them.  Prints only the
+harness's RESULT line on success (tests/run); exit status 0 passed or skipped, 1 failed.
+"""
+import csv
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+BIN = os.environ.get("FINESSE_BIN", os.path.join(ROOT, "bin"))
+BUILD = os.environ.get("FINESSE_BUILD", os.path.join(ROOT, "build"))
+failures = []
+
+TINY = """[case]
+name = tiny
+kind = tc1
+annulus = boundary.mrk.json
+free_edge =
+commissures =
+free_edge_commissures =
+systolic_annulus =
+target = target.vtk
+radius = 10 mm
+curve_points = 16
+[mesh]
+element_size = 4 mm
+[loads]
+pressure = 13.3 kPa
+"""
+
+
+def clean_env(**extra):
+    """The environment without the calling make's flags (tests/run may run under make -j)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")}
+    env.update(extra)
+    return env
+
+
+def check(cond, msg):
+    if not cond:
+        failures.append(msg)
+    return cond
+
+
+def make(runs, *args, quiet=True):
+    cmd = ["make", "--no-print-directory", "-C", ROOT, "BIN=" + BIN, "BUILD=" + BUILD, "RUNS=" + runs,
+           "PIPE_STAGE_DEPS=no"] + list(args)
+    env = clean_env(OMP_NUM_THREADS="1")
+    return subprocess.run(cmd, capture_output=True, text=True, env=env)
+
+
+def steps_run(output):
+    """Steps make would run, from `make -n` output (run-step --step NAME)."""
+    out = []
+    for line in output.splitlines():
+        parts = line.split()
+        if "pipeline/run-step" in line and "--step" in parts:
+            out.append(parts[parts.index("--step") + 1])
+    return out
+
+
+def main():
+    for s in ("forward", "synth", "loft", "bldm", "strain", "render", "report", "settings"):
+        if not os.access(os.path.join(BIN, "finesse-" + s), os.X_OK):
+            print("SKIP test_pipeline: %s/finesse-%s not built" % (BIN, s))
+            print("RESULT 0 0 1")
+            return 0
+    tmp = tempfile.mkdtemp(prefix="finesse-pipe-")
+    try:
+        cases = os.path.join(tmp, "cases")
+        runs = os.path.join(tmp, "runs")
+        os.makedirs(os.path.join(cases, "tiny"))
+        with open(os.path.join(cases, "tiny", "case.ini"), "w") as f:
+            f.write(TINY)
+        case = os.path.join(cases, "tiny")
+        r = make(runs, "CASE=" + case)
+        if not check(r.returncode == 0, "make CASE=tiny failed:\n" + r.stdout[-2000:] + r.stderr[-2000:]):
+            print("FAIL: " + failures[0])
+            print("RESULT 0 1 0")
+            return 1
+        d = os.path.join(runs, "tiny")
+        # summary.json keys (issue 7's Done-when list) and consistency with the stage outputs.
+        s = json.load(open(os.path.join(d, "summary.json")))
+        for k in ("median", "q25", "q75"):
+            check(isinstance(s["bldm"][k], float), "summary bldm.%s missing" % k)
+        for k in ("median_abs", "within_0.03"):
+            check(isinstance(s["strain_error"][k], float), "summary strain_error.%s missing" % k)
+        b = json.load(open(os.path.join(d, "bldm.json")))
+        check(s["bldm"]["median"] == b["bldm"]["median"], "summary bldm.median differs from bldm.json")
+        e = json.load(open(os.path.join(d, "strain.json")))
+        check(s["strain_error"]["median_abs"] == e["error"]["median_abs"], "strain_error.median_abs differs")
+        check(s["status"] == "ok", "status %r" % s["status"])
+        check(s["enforce"] in ("done", "not available"), "enforce %r" % s.get("enforce"))
+        walls = s["wall_s"]
+        for k in ("total", "forward", "forward_truth", "bldm", "strain"):
+            check(isinstance(walls.get(k), float) and walls[k] >= 0, "wall_s.%s missing" % k)
+        parts = sum(v for k, v in walls.items() if k != "total")
+        check(abs(walls["total"] - parts) <= 1e-9 * max(1.0, parts), "wall_s.total is not the sum of the steps")
+        for f in ("e1.png", "bldm.png"):
+            check(os.path.getsize(os.path.join(d, f)) > 1000, "%s missing or empty" % f)
+        # make -q: up to date after the run.
+        check(make(runs, "-q", "CASE=" + case).returncode == 0, "make -q: not up to date after a run")
+        # A newer FINESSE forward result redoes exactly the steps after it.
+        os.utime(os.path.join(d, "forward.vtkhdf"))
+        n = steps_run(make(runs, "-n", "CASE=" + case).stdout)
+        want = {"bldm", "strain", "render_e1", "render_bldm"}
+        if s["enforce"] == "done":
+            want.add("enforce")
+        check(set(n) == want, "after touching forward.vtkhdf make would run %s, expected %s" % (n, sorted(want)))
+        # A newer target redoes bldm and what follows, not the forward runs or strain.
+        r = make(runs, "CASE=" + case)
+        os.utime(os.path.join(d, "target.vtk"))
+        n = steps_run(make(runs, "-n", "CASE=" + case).stdout)
+        want = {"bldm", "render_bldm"} | ({"enforce", "strain", "render_e1"} if s["enforce"] == "done" else set())
+        check(set(n) == want, "after touching target.vtk make would run %s, expected %s" % (n, sorted(want)))
+        make(runs, "CASE=" + case)
+        # A newer case file redoes the whole chain.
+        os.utime(os.path.join(case, "case.ini"))
+        n = steps_run(make(runs, "-n", "CASE=" + case).stdout)
+        check({"synth", "forward_truth", "forward", "bldm"} <= set(n), "after touching case.ini: %s" % n)
+
+        # Nightly: the tiny case (already up to date), a second one and a broken one.
+        shutil.copytree(case, os.path.join(cases, "tiny2"))
+        os.makedirs(os.path.join(cases, "broken"))
+        with open(os.path.join(cases, "broken", "case.ini"), "w") as f:
+            f.write(TINY.replace("radius = 10 mm", "radius = -3 mm"))
+        env = clean_env(OMP_NUM_THREADS="1", PIPE_STAGE_DEPS="no")
+        r = subprocess.run([os.path.join(ROOT, "pipeline", "nightly"), cases, "-j", "2", "--runs", runs,
+                            "--bin", BIN, "--build", BUILD], capture_output=True, text=True, env=env)
+        check(r.returncode == 1, "nightly with a broken case: exit status %d, expected 1" % r.returncode)
+        rows = {row["case"]: row for row in csv.DictReader(open(os.path.join(runs, "nightly", "summary.csv")))}
+        check(set(rows) == {"tiny", "tiny2", "broken"}, "nightly rows %s" % sorted(rows))
+        check(rows.get("tiny", {}).get("status") == "ok" and rows.get("tiny2", {}).get("status") == "ok",
+              "nightly: the good cases did not finish")
+        br = rows.get("broken", {})
+        check(br.get("status") == "failed" and br.get("failed_step") == "synth" and "radius" in br.get("reason", ""),
+              "nightly: broken case row %s" % br)
+        check(float(rows["tiny"]["bldm_median"]) == s["bldm"]["median"], "nightly BLDM differs from summary")
+        md = open(os.path.join(runs, "nightly", "summary.md")).read()
+        check("**failed**" in md and "e1.png" in md, "summary.md lacks the failure or the thumbnails")
+
+        # finesse-report CSV from hand-made summaries (expected values written here).
+        rep = os.path.join(tmp, "rep")
+        os.makedirs(rep)
+        made = []
+        for i in range(4):
+            m = {"case": "A" if i < 2 else "B", "kind": "tc1", "status": "ok", "enforce": "not available",
+                 "bldm": {"median": 0.5 + i, "q25": 0.25 + i, "q75": 0.75 + i,
+                          "regions": {"belly": {"median": 0.1 * i}}},
+                 "strain_error": {"median_abs": 0.01 * (i + 1), "within_0.03": 0.9 - 0.1 * i},
+                 "wall_s": {"total": 10.0 * (i + 1), "forward": 2.0 * i, "bldm": 0.5, "strain": 0.25},
+                 "settings": {"material.c0": 0.05 * (i + 1)}}
+            p = os.path.join(rep, "s%d.json" % i)
+            json.dump(m, open(p, "w"))
+            made.append((p, m))
+        r = subprocess.run([os.path.join(BIN, "finesse-report")] + [p for p, _ in made] +
+                           ["-o", os.path.join(rep, "out"), "--param", "material.c0", "--param-scale", "1000", "-q"],
+                           capture_output=True, text=True)
+        check(r.returncode == 0, "finesse-report failed: " + r.stderr)
+        out = list(csv.DictReader(open(os.path.join(rep, "out", "report.csv"))))
+        check(len(out) == 4, "report.csv has %d rows" % len(out))
+        for (p, m), row in zip(made, out):
+            check(row["case"] == m["case"], "report case")
+            check(abs(float(row["param"]) - 1000 * m["settings"]["material.c0"]) < 1e-9, "report param %s" % row["param"])
+            check(abs(float(row["bldm_median_mm"]) - m["bldm"]["median"]) < 1e-12, "report bldm median")
+            check(abs(float(row["bldm_q75_mm"]) - m["bldm"]["q75"]) < 1e-12, "report bldm q75")
+            check(abs(float(row["belly_bldm_median_mm"]) - m["bldm"]["regions"]["belly"]["median"]) < 1e-12, "belly")
+            check(abs(float(row["strain_within_0.03"]) - m["strain_error"]["within_0.03"]) < 1e-12, "within")
+            check(abs(float(row["wall_total_s"]) - m["wall_s"]["total"]) < 1e-12, "wall total")
+            check(abs(float(row["wall_metrics_s"]) - 0.75) < 1e-12, "wall metrics = bldm + strain")
+            check(row["wall_enforce_s"] == "", "a missing value is an empty field, not NaN")
+        for f in ("error_vs_time.png", "strain_vs_time.png", "study.png", "study_strain.png"):
+            check(os.path.exists(os.path.join(rep, "out", f)), "report %s missing" % f)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    for f in failures:
+        print("FAIL: " + f)
+    print("RESULT %d %d 0" % (0 if failures else 1, 1 if failures else 0))
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
