@@ -1,0 +1,40 @@
+/* loads.h: boundary conditions and loads of the forward simulation, set up
+ * from the mesh's region tags (mesh.h conventions).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#ifndef FIN_LOADS_H
+#define FIN_LOADS_H
+
+#include "mesh.h"
+#include "model.h"
+
+/**
+ * 1 for every node tagged @p name (int point array != 0, or in the node set
+ * of that name), else 0, into @p flags (n_points, fin_free it).  *count gets
+ * the number tagged.  No such array or set: all zero.
+ */
+int fin_loads_tagged_nodes(const fin_mesh *mesh, const char *name, int **flags, size_t *count);
+
+/**
+ * Constrain the displacement (dofs 0-2) of the nodes tagged @p name: to zero
+ * (pinned) when @p displacement is NULL, else to displacement[3 node + k]
+ * at load factor 1 (ramped).  The director stays free (a pinned edge, not a
+ * clamped one).  *count: the nodes constrained.
+ */
+int fin_loads_constrain_tagged(fin_model *model, const fin_mesh *mesh, const char *name,
+                               const double *displacement, size_t *count);
+
+/**
+ * Chordae-emulating force: a total @p total_force (N) on the free-edge nodes
+ * (tag "free_edge"), each node's share its half of the adjacent free-edge
+ * segments' length over the total free-edge length, along the unit normal of
+ * the best-fit plane of the annulus nodes (tag "annulus"), oriented toward
+ * the ventricle (against the summed FE normals, which point to the atrium).
+ * Adds to model->force (allocated if NULL).  @p direction (may be NULL) gets
+ * the unit direction used, @p length the free-edge length (mm).
+ */
+int fin_loads_cef(fin_model *model, const fin_mesh *mesh, double total_force, double direction[3],
+                  double *length);
+
+#endif /* FIN_LOADS_H */

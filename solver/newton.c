@@ -1,0 +1,435 @@
+/* newton.c: static Newton-Raphson with line search and adaptive load stepping.
+ *
+ * Step n goes from pseudo time t to t + dt; the load factor is the time.
+ * Predictor (extrapolate = 1): the free dofs start from the last converged
+ * state plus (dt / dt_previous) times the last step's increment; the
+ * constrained dofs take their prescribed values at t + dt.  The default
+ * (-1) extrapolates only when a constrained dof moves: it spreads boundary
+ * motion into the interior instead of a jump at the boundary (a 5 % rim
+ * stretch folded the rim ring without it), while a pressure-driven membrane
+ * (w ~ p^(1/3)) overshoots with it (the 224-quad disc took 134 instead of 60
+ * iterations).
+ * Iteration k: assemble R(q_k) and K(q_k), solve K du = -R, optionally cap
+ * the largest displacement component of du at max_increment, then a line
+ * search (when line_search_tolerance > 0) on s(eta) = du . R(q_k + eta du) (the directional derivative of the
+ * energy for conservative loads): accept eta = 1 if s(1) <= 0 or
+ * |s(1)| <= lstol |s(0)|; else regula falsi (Illinois) on [0, 1] for up to 8
+ * evaluations; an evaluation that fails (inverted element, material out of
+ * range, NaN) halves eta (up to 12 times).  Converged when all three hold
+ * (defaults in fin_newton_settings_default):
+ *     ||eta du|| <= dtol max(||q - q_step_start||, 1e-3 ||q||),
+ *     |eta du . R_k| <= etol |du_0 . R_0|,
+ *     ||R_{k+1}|| <= rtol max(||R_0||, 1e-3 R_ref)
+ * (R_0, e_0 = |du_0 . R_0|: first iteration of the step; R_ref, e_ref: the
+ * largest of those so far, with e_0 floored at 1e-6 e_ref, so that a small
+ * step cut far down is not asked to go below the round-off of the internal
+ * forces), or ||R_{k+1}|| <= 1e-10 sqrt(sum_e |f_int,e|^2), the round-off
+ * floor of the assembled residual (nearly incompressible thin shells carry
+ * element forces far above the load), or the residual stopped falling
+ * (||R_{k+1}|| >= ||R_k|| / 2) at ||R_{k+1}|| <= 1e-4 max(||R_0||, 1e-3 R_ref)
+ * with the energy norm 1000 x below its tolerance (the round-off floor of
+ * stiff thin plates),
+ * or when ||R_0|| is exactly zero.  A step that fails (an evaluation or
+ * factorization fails, NaN, more than max_iterations) is restarted from its
+ * start with dt * cut; a step that took <= target_iterations lets the next
+ * grow by `grow` up to max_step.  Below min_step the solve stops with
+ * FIN_ERR_CONVERGENCE and a message naming step, time, iteration, reason
+ * and the worst element (smallest det F, or the one that failed).
+ * The cut/grow logic follows FEBio's auto time stepper (Maas et al., J.
+ * Biomech. Eng. 134, 2012); the criteria are FEBio's dtol/etol plus a
+ * residual norm.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "newton.h"
+
+#include "log.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void fin_newton_settings_default(fin_newton_settings *s)
+{
+    memset(s, 0, sizeof *s);
+    s->displacement_tolerance = 1e-6;
+    s->energy_tolerance = 1e-10;
+    s->residual_tolerance = 1e-8;
+    s->line_search_tolerance = 0.9;
+    s->max_iterations = 25;
+    s->target_iterations = 8;
+    s->initial_step = 0.1;
+    s->min_step = 1e-6;
+    s->max_step = 1.0;
+    s->grow = 1.5;
+    s->cut = 0.5;
+    s->max_increment = 0.0;
+    s->director_predictor = 0;
+    s->extrapolate = -1;
+    s->solver = FIN_SOLVER_AUTO;
+    s->keep_iterations = 0;
+}
+
+void fin_newton_result_free(fin_newton_result *r)
+{
+    fin_free(r->steps);
+    fin_free(r->iterations);
+    r->steps = NULL;
+    r->iterations = NULL;
+    r->n_steps = r->n_iterations_recorded = 0;
+}
+
+static double norm2(size_t n, const double *v)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++)
+        s += v[i] * v[i];
+    return sqrt(s);
+}
+
+static double dotn(size_t n, const double *a, const double *b)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+/* trial = base + eta du on the free equations. */
+static void move(const fin_model *m, const double *base, const double *du, double eta, double *trial)
+{
+    for (size_t i = 0; i < 6 * m->n_nodes; i++)
+        trial[i] = m->eq[i] >= 0 ? base[i] + eta * du[m->eq[i]] : base[i];
+}
+
+static int all_finite(size_t n, const double *v)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
+                     fin_newton_result *result)
+{
+    fin_model *m = model;
+    const fin_newton_settings *s = settings;
+    int status = FIN_OK;
+    size_t nd = 6 * m->n_nodes, ne = m->n_eq;
+    double *start = NULL, *q = NULL, *trial = NULL, *R = NULL, *Rt = NULL, *du = NULL;
+    double *alpha_start = NULL, *previous = NULL, dt_previous = 0.0;
+    int have_previous = 0;
+    fin_linear_solver *solver = NULL;
+    double t = 0.0, dt = s->initial_step, t_begin = omp_get_wtime();
+    double assembly_before = m->seconds_assembly;
+    long assemblies_before = m->assemblies;
+    size_t cap_steps = 0, cap_iterations = 0;
+    int unsym = fin_model_unsymmetric(m);
+    double R_ref = 0.0, e_ref = 0.0;
+    int extrapolate = s->extrapolate;
+    if (extrapolate < 0) { /* auto: when some constrained dof moves */
+        extrapolate = 0;
+        for (size_t i = 0; i < nd; i++)
+            if (m->eq[i] < 0 && m->prescribed[i] != 0.0)
+                extrapolate = 1;
+    }
+    int indefinite = 0;
+    memset(result, 0, sizeof *result);
+
+    start = fin_malloc(nd * sizeof *start);
+    q = fin_malloc(nd * sizeof *q);
+    trial = fin_malloc(nd * sizeof *trial);
+    R = fin_malloc((ne + 1) * sizeof *R);
+    Rt = fin_malloc((ne + 1) * sizeof *Rt);
+    du = fin_malloc((ne + 1) * sizeof *du);
+    alpha_start = fin_malloc((m->n_elements + 1) * sizeof *alpha_start);
+    previous = fin_malloc(nd * sizeof *previous);
+    if (!previous || !start || !q || !trial || !R || !Rt || !du || !alpha_start) {
+        status = fin_error(FIN_ERR_MEMORY, "newton: out of memory (%zu equations)", ne);
+        goto cleanup;
+    }
+    FIN_TRY(fin_linear_solver_create(s->solver, &solver));
+    memcpy(start, m->state, nd * sizeof *start);
+
+    int step = 0;
+    while (t < 1.0 - 1e-12) {
+        double step_begin = omp_get_wtime();
+        int cuts = 0, converged = 0, iteration = 0;
+        char reason[200] = "";
+        int64_t worst = -1;
+        double t_new = 0.0, rnorm = 0.0, enorm = 0.0, dnorm = 0.0;
+        memcpy(alpha_start, m->alpha, m->n_elements * sizeof *alpha_start);
+        for (;;) { /* attempts */
+            if (t + dt > 1.0 - 1e-9)
+                dt = 1.0 - t;
+            for (int k = 0; k < s->n_stops; k++)
+                if (s->stops[k] > t + 1e-12) {
+                    if (t + dt > s->stops[k] - 1e-9)
+                        dt = s->stops[k] - t;
+                    break;
+                }
+            t_new = t + dt;
+            memcpy(q, start, nd * sizeof *q);
+            /* predictor: extrapolate the free dofs along the last step's increment */
+            if (extrapolate && have_previous && dt_previous > 0.0)
+                for (size_t i = 0; i < nd; i++)
+                    if (m->eq[i] >= 0)
+                        q[i] += dt / dt_previous * (start[i] - previous[i]);
+            fin_model_apply_constraints(m, q, t_new);
+            converged = 0;
+            reason[0] = '\0';
+            indefinite = 0; /* CHOLMOD is tried again at the start of every attempt */
+            double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
+            int have_tangent = 0;
+            fin_assembly_info info;
+            for (iteration = 1; iteration <= s->max_iterations; iteration++) {
+                if (!have_tangent) {
+                    int st = fin_model_assemble(m, q, t_new, R, 1, NULL, &info);
+                    worst = info.failed_element >= 0 ? info.failed_element : info.worst_element;
+                    if (st != FIN_OK) {
+                        snprintf(reason, sizeof reason, "element %lld failed (inverted or material out of range)",
+                                 (long long)info.failed_element);
+                        break;
+                    }
+                }
+                if (iteration == 1) {
+                    R0 = norm2(ne, R);
+                    R_ref = fmax(R_ref, R0);
+                    if (!isfinite(R0)) {
+                        snprintf(reason, sizeof reason, "residual is not finite");
+                        break;
+                    }
+                    if (R0 == 0.0) {
+                        converged = 1;
+                        rnorm = enorm = dnorm = 0.0;
+                        fin_model_accept(m);
+                        break;
+                    }
+                }
+                /* A follower pressure's stiffness is symmetric on the free dofs when
+                 * the loaded surface's boundary is fixed (conservative load): then
+                 * CHOLMOD applies.  AUTO checks the assembled matrix. */
+                int symmetric = !indefinite && (!unsym || (s->solver == FIN_SOLVER_AUTO &&
+                                                           fin_sparse_asymmetry(m->K) <= 1e-12));
+                if (fin_linear_solver_factor(solver, m->K, symmetric) != FIN_OK) {
+                    snprintf(reason, sizeof reason, "factorization failed: %s", fin_last_error());
+                    fin_clear_error();
+                    break;
+                }
+                /* CHOLMOD found the tangent indefinite and fell back to UMFPACK: use
+                 * UMFPACK directly for the rest of this attempt (no wasted attempt). */
+                {
+                    const fin_solver_stats *st = fin_linear_solver_stats(solver);
+                    if (symmetric && st->last_method && !strcmp(st->last_method, "umfpack"))
+                        indefinite = 1;
+                }
+                for (size_t i = 0; i < ne; i++)
+                    Rt[i] = -R[i];
+                if (fin_linear_solver_solve(solver, Rt, du) != FIN_OK || !all_finite(ne, du)) {
+                    snprintf(reason, sizeof reason, "linear solve failed: %s", fin_last_error());
+                    fin_clear_error();
+                    break;
+                }
+                if (s->max_increment > 0.0) {
+                    double mx = 0.0;
+                    for (size_t i = 0; i < nd; i++)
+                        if (m->eq[i] >= 0 && i % 6 < 3)
+                            mx = fmax(mx, fabs(du[m->eq[i]]));
+                    if (mx > s->max_increment)
+                        for (size_t i = 0; i < ne; i++)
+                            du[i] *= s->max_increment / mx;
+                }
+                double s0 = dotn(ne, du, R);
+                if (iteration == 1) {
+                    e0 = fabs(s0);
+                    e_ref = fmax(e_ref, e0);
+                }
+                /* line search */
+                double eta = 1.0, lo = 0.0, s_lo = s0, hi = -1.0, s_hi = 0.0, s1 = 0.0;
+                int ok = 0, evaluations = 0, halvings = 0, side = 0;
+                have_tangent = 0;
+                for (;;) {
+                    move(m, q, du, eta, trial);
+                    if (s->director_predictor && iteration == 1)
+                        FIN_TRY(fin_model_predict_directors(m, trial));
+                    int want_tangent = evaluations == 0;
+                    int st = fin_model_assemble(m, trial, t_new, Rt, want_tangent, NULL, &info);
+                    evaluations++;
+                    if (st != FIN_OK || !all_finite(ne, Rt)) {
+                        if (++halvings > 12) {
+                            snprintf(reason, sizeof reason,
+                                     "line search: element %lld fails even at eta = %.3g",
+                                     (long long)info.failed_element, eta);
+                            worst = info.failed_element;
+                            break;
+                        }
+                        hi = eta;
+                        s_hi = INFINITY;
+                        eta *= 0.5;
+                        continue;
+                    }
+                    s1 = dotn(ne, du, Rt);
+                    if (s->line_search_tolerance <= 0.0) { /* backtracking on failures only */
+                        ok = 1;
+                        break;
+                    }
+                    if (s1 <= 0.0 && hi < 0.0) { /* still descending at the largest eta */
+                        ok = 1;
+                        break;
+                    }
+                    if (fabs(s1) <= s->line_search_tolerance * fabs(s0) || evaluations >= 8) {
+                        ok = 1;
+                        break;
+                    }
+                    if (s1 > 0.0) {
+                        hi = eta;
+                        s_hi = s1;
+                        if (side == 1)
+                            s_lo *= 0.5;
+                        side = 1;
+                    } else {
+                        lo = eta;
+                        s_lo = s1;
+                        if (side == -1 && isfinite(s_hi))
+                            s_hi *= 0.5;
+                        side = -1;
+                    }
+                    if (isfinite(s_hi))
+                        eta = lo + (hi - lo) * (-s_lo) / (s_hi - s_lo);
+                    else
+                        eta = 0.5 * (lo + hi);
+                    if (eta <= lo || eta >= hi)
+                        eta = 0.5 * (lo + hi);
+                }
+                if (!ok)
+                    break;
+                have_tangent = evaluations == 1;
+                memcpy(q, trial, nd * sizeof *q);
+                memcpy(R, Rt, ne * sizeof *R);
+                worst = info.worst_element;
+                rnorm = norm2(ne, R);
+                enorm = fabs(eta * s0);
+                dnorm = fabs(eta) * norm2(ne, du);
+                double total = 0.0;
+                for (size_t i = 0; i < nd; i++)
+                    if (m->eq[i] >= 0)
+                        total += (q[i] - start[i]) * (q[i] - start[i]);
+                total = sqrt(total);
+                double qnorm = 0.0;
+                for (size_t i = 0; i < nd; i++)
+                    if (m->eq[i] >= 0)
+                        qnorm += q[i] * q[i];
+                qnorm = sqrt(qnorm);
+                if (s->keep_iterations) {
+                    if (result->n_iterations_recorded == cap_iterations) {
+                        size_t nc = cap_iterations ? 2 * cap_iterations : 64;
+                        fin_iteration_record *g =
+                            fin_realloc_array(result->iterations, nc, sizeof *g);
+                        if (!g) {
+                            status = fin_error(FIN_ERR_MEMORY, "newton: out of memory");
+                            goto cleanup;
+                        }
+                        result->iterations = g;
+                        cap_iterations = nc;
+                    }
+                    result->iterations[result->n_iterations_recorded++] =
+                        (fin_iteration_record){step + 1, iteration, rnorm, eta};
+                }
+                fin_verbose("  step %d t %.6g iteration %d: |R| %.3e |du| %.3e energy %.3e eta %.3g",
+                            step + 1, t_new, iteration, rnorm, dnorm, enorm, eta);
+                if (!isfinite(rnorm)) {
+                    snprintf(reason, sizeof reason, "residual is not finite");
+                    break;
+                }
+                if (rnorm > 1e20 * R0) {
+                    snprintf(reason, sizeof reason, "diverging (|R| %.3g from %.3g)", rnorm, R0);
+                    break;
+                }
+                int residual_ok = rnorm <= fmax(s->residual_tolerance * fmax(R0, 1e-3 * R_ref),
+                                                1e-10 * info.force_scale);
+                /* round-off floor: the residual stopped falling while the update
+                 * and the energy are already converged */
+                int floor_reached = iteration > 1 && rnorm >= 0.5 * r_previous &&
+                                    enorm <= 1e-3 * s->energy_tolerance * fmax(e0, 1e-6 * e_ref) &&
+                                    rnorm <= 1e-4 * fmax(R0, 1e-3 * R_ref);
+                r_previous = rnorm;
+                if (dnorm <= s->displacement_tolerance * fmax(total, 1e-3 * qnorm) &&
+                    enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref) &&
+                    (residual_ok || floor_reached)) {
+                    converged = 1;
+                    fin_model_accept(m);
+                    break;
+                }
+            }
+            result->total_iterations += iteration > s->max_iterations ? s->max_iterations : iteration;
+            if (converged)
+                break;
+            if (!reason[0])
+                snprintf(reason, sizeof reason, "no convergence in %d iterations (|R| %.3g)",
+                         s->max_iterations, rnorm);
+            result->failed_attempts++;
+            cuts++;
+            memcpy(m->alpha, alpha_start, m->n_elements * sizeof *alpha_start);
+            fin_verbose("  step %d t %.6g: %s; cutting the step to %.3g", step + 1, t_new,
+                        reason, dt * s->cut);
+            if (dt * s->cut < s->min_step) {
+                snprintf(result->failure, sizeof result->failure,
+                         "step %d, time %.6g (dt %.3g), iteration %d: %s; worst element %lld; "
+                         "minimum step %.3g reached",
+                         step + 1, t_new, dt, iteration > s->max_iterations ? s->max_iterations : iteration,
+                         reason, (long long)worst, s->min_step);
+                status = fin_error(FIN_ERR_CONVERGENCE, "no convergence: %s", result->failure);
+                goto cleanup;
+            }
+            dt *= s->cut;
+        }
+        /* accepted */
+        memcpy(previous, start, nd * sizeof *previous);
+        have_previous = 1;
+        dt_previous = dt;
+        memcpy(start, q, nd * sizeof *start);
+        memcpy(m->state, q, nd * sizeof *q);
+        t = t_new;
+        step++;
+        if (result->n_steps == cap_steps) {
+            size_t nc = cap_steps ? 2 * cap_steps : 32;
+            fin_step_record *g = fin_realloc_array(result->steps, nc, sizeof *g);
+            if (!g) {
+                status = fin_error(FIN_ERR_MEMORY, "newton: out of memory");
+                goto cleanup;
+            }
+            result->steps = g;
+            cap_steps = nc;
+        }
+        result->steps[result->n_steps++] = (fin_step_record){
+            t, dt, iteration, cuts, rnorm, enorm, dnorm, omp_get_wtime() - step_begin};
+        fin_progress("step %d: t %.4g dt %.3g, %d iterations, |R| %.2e", step, t, dt, iteration,
+                     rnorm);
+        if (s->on_step) {
+            status = s->on_step(s->context, m, t);
+            if (status != FIN_OK)
+                goto cleanup;
+        }
+        if (cuts == 0 && iteration <= s->target_iterations)
+            dt = fmin(dt * s->grow, s->max_step);
+    }
+cleanup:
+    if (solver)
+        result->solver = *fin_linear_solver_stats(solver);
+    result->seconds_total = omp_get_wtime() - t_begin;
+    result->seconds_assembly = m->seconds_assembly - assembly_before;
+    result->assemblies = m->assemblies - assemblies_before;
+    fin_linear_solver_destroy(&solver);
+    fin_free(start);
+    fin_free(q);
+    fin_free(trial);
+    fin_free(R);
+    fin_free(Rt);
+    fin_free(du);
+    fin_free(alpha_start);
+    fin_free(previous);
+    return status;
+}

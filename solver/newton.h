@@ -1,0 +1,91 @@
+/* newton.h: static Newton-Raphson with line search and adaptive load stepping.
+ *
+ * Pseudo-time t in [0, 1] is the load factor (loads and prescribed dofs ramp
+ * linearly).  See newton.c for the criteria and the stepping rules.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#ifndef FIN_NEWTON_H
+#define FIN_NEWTON_H
+
+#include "model.h"
+#include "sparse.h"
+
+typedef struct fin_newton_settings {
+    double displacement_tolerance; /* -, ||du|| <= tol ||u - u_step_start|| (FEBio dtol) */
+    double energy_tolerance;       /* -, |du . R| <= tol |du_0 . R_0| (FEBio etol) */
+    double residual_tolerance;     /* -, ||R|| <= tol max(||R_0||, ||f_ref||) */
+    double line_search_tolerance;  /* -, accept when |s(eta)| <= tol |s(0)| (FEBio lstol); 0: no
+                                      energy line search, only backtracking on failed evaluations */
+    int max_iterations;            /* per step before a cut */
+    int target_iterations;         /* grow the step when a step took at most this many */
+    double initial_step;           /* first pseudo-time step (-) */
+    double min_step;               /* give up below this step (-) */
+    double max_step;               /* (-) */
+    double grow;                   /* step factor after an easy step (> 1) */
+    double cut;                    /* step factor after a failure (< 1) */
+    double max_increment;          /* mm: largest displacement update per iteration, 0: no cap */
+    int extrapolate;               /* 1: start each step from the last increment, extrapolated;
+                                      0: from the last state; -1: 1 when a constrained dof moves */
+    int director_predictor;        /* 1: in each step's first iteration, directors follow the
+                                      translations (fin_model_predict_directors) */
+    enum fin_solver_kind solver;   /* AUTO: CHOLMOD when symmetric, else UMFPACK */
+    int keep_iterations;           /* record every iteration's norms (tests) */
+    const double *stops;           /* increasing pseudo times the steps must land on (NULL: none) */
+    int n_stops;
+    /* called after every converged step (may be NULL); a non-zero return stops the solve
+     * with that status */
+    int (*on_step)(void *context, const fin_model *model, double time);
+    void *context;
+} fin_newton_settings;
+
+/** One converged step. */
+typedef struct fin_step_record {
+    double time;        /* pseudo time at the end of the step (-) */
+    double dt;          /* step size (-) */
+    int iterations;     /* Newton iterations */
+    int cuts;           /* failed attempts before it converged */
+    double residual;    /* final ||R|| (N) */
+    double energy;      /* final |du . R| (N mm) */
+    double displacement;/* final ||du|| (mm) */
+    double seconds;     /* wall time of the step (s) */
+} fin_step_record;
+
+/** One Newton iteration (kept when settings.keep_iterations). */
+typedef struct fin_iteration_record {
+    int step;
+    int iteration;
+    double residual; /* ||R|| after the update (N) */
+    double eta;      /* line-search factor */
+} fin_iteration_record;
+
+typedef struct fin_newton_result {
+    size_t n_steps;
+    fin_step_record *steps;
+    size_t n_iterations_recorded;
+    fin_iteration_record *iterations;
+    long total_iterations;
+    long failed_attempts;
+    long assemblies;
+    double seconds_total;
+    double seconds_assembly;
+    fin_solver_stats solver; /* copy of the linear solver's counters at the end */
+    char failure[512];       /* "" on success */
+} fin_newton_result;
+
+/** The defaults (documented in newton.c and the README). */
+void fin_newton_settings_default(fin_newton_settings *settings);
+
+/**
+ * Solve from model->state (usually zero) to load factor 1.  On success the
+ * model's state and EAS parameters hold the converged solution.  On failure
+ * (FIN_ERR_CONVERGENCE) the state is the last converged one and the message
+ * names the step, time, iteration and worst element.
+ */
+int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
+                     fin_newton_result *result);
+
+/** Free the records in @p result. */
+void fin_newton_result_free(fin_newton_result *result);
+
+#endif /* FIN_NEWTON_H */

@@ -1,0 +1,163 @@
+/* test_balloon.c: inflated spherical balloon against the closed form
+ * (issue 5, verification 4), neo-Hookean and Lee-Sacks.  FINESSE_VERIFY=1
+ * uses the finer mesh. */
+#include "log.h"
+#include "model.h"
+#include "newton.h"
+#include "test.h"
+
+#include "mesh_gen.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static int verify_mode(void)
+{
+    const char *v = getenv("FINESSE_VERIFY");
+    return v && *v && strcmp(v, "0") != 0;
+}
+
+static void quiet(void)
+{
+    if (!getenv("FINESSE_TEST_VERBOSE"))
+        fin_log_set_verbosity(FIN_QUIET);
+    else
+        fin_log_set_verbosity(FIN_VERBOSE);
+}
+
+/* --- inflated spherical balloon -------------------------------------------
+ * Incompressible membrane sphere (radius R, thickness H) at stretch l:
+ *     p = 4 (H/R) W1 (1/l - 1/l^7),  W1 = dW/dI1,  I1 = 2 l^2 + l^-4
+ * (neo-Hookean W1 = mu/2; Lee-Sacks W1 = c0/2 + c1 c2 (I1-3) exp(c2 (I1-3)^2)).
+ * FE: octant with symmetry (u_i = 0 and director w_i = 0 on the plane x_i = 0),
+ * pressure inside (outward normals), nearly incompressible 3D law; the mean
+ * radius of the nodes gives l, compared with the closed-form p(l) at the
+ * applied pressure. */
+static double balloon_pressure(int lee_sacks, double l, double H_over_R)
+{
+    double I1 = 2 * l * l + pow(l, -4), W1;
+    if (lee_sacks)
+        W1 = 0.1 / 2 + 2.0 * 0.3 * (I1 - 3) * exp(0.3 * (I1 - 3) * (I1 - 3));
+    else
+        W1 = 0.5; /* mu = 1 */
+    return 4 * H_over_R * W1 * (1 / l - pow(l, -7));
+}
+
+typedef struct balloon_record {
+    const fin_mesh *mesh;
+    int n;
+    double times[8], stretch[8];
+    const double *stops;
+    int n_stops;
+} balloon_record;
+
+static int record_balloon(void *context, const fin_model *model, double time)
+{
+    balloon_record *r = context;
+    if (r->n < r->n_stops && fabs(time - r->stops[r->n]) < 1e-9) {
+        double sum = 0.0, R0 = 0.0;
+        for (size_t a = 0; a < model->n_nodes; a++) {
+            double x[3], l0 = 0.0, l = 0.0;
+            for (int k = 0; k < 3; k++) {
+                x[k] = model->X[3 * a + k] + model->state[6 * a + k];
+                l += x[k] * x[k];
+                l0 += model->X[3 * a + k] * model->X[3 * a + k];
+            }
+            sum += sqrt(l);
+            R0 += sqrt(l0);
+        }
+        r->times[r->n] = time;
+        r->stretch[r->n++] = sum / R0;
+    }
+    return 0;
+}
+
+static void balloon_case(int lee_sacks)
+{
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_settings s;
+    fin_newton_result r;
+    double R = 10.0, H = 0.1;
+    int n = verify_mode() ? 8 : 6;
+    TEST_OK(test_mesh_sphere_octant(R, n, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    /* target stretches and their closed-form pressures */
+    double l_target[3], p_target[3];
+    if (lee_sacks) {
+        mat.model = FIN_MATERIAL_LEE_SACKS;
+        mat.c0 = 0.1, mat.c1 = 2.0, mat.c2 = 0.3;
+        mat.k = 1e4 * mat.c0; /* small-strain nu 0.49999 */
+        l_target[0] = 1.2, l_target[1] = 1.5, l_target[2] = 1.0;
+        /* the stretch where p reaches 1 MPa: bisection on the closed form */
+        double lo = 1.0, hi = 3.0;
+        for (int it = 0; it < 60; it++) {
+            double mid = 0.5 * (lo + hi);
+            if (balloon_pressure(1, mid, H / R) < 1.0)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        l_target[2] = 0.98 * lo;
+    } else {
+        mat.model = FIN_MATERIAL_NEO_HOOKEAN;
+        mat.mu = 1.0;
+        mat.lambda = 1e4; /* nu 0.49995 */
+        /* up to just before the limit point l = 7^(1/6) = 1.38309 */
+        l_target[0] = 1.1, l_target[1] = 1.2, l_target[2] = 1.28;
+    }
+    for (int i = 0; i < 3; i++)
+        p_target[i] = balloon_pressure(lee_sacks, l_target[i], H / R);
+    TEST_OK(fin_model_set_section(model, 0, H, 0.0, 2, &mat));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        for (int k = 0; k < 3; k++)
+            if (fabs(mesh->points[3 * a + k]) < 1e-9) {
+                fin_model_fix(model, a, k, 0.0);
+                fin_model_fix(model, a, 3 + k, 0.0);
+            }
+    model->pressure = p_target[2];
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings_default(&s);
+    double stops[3] = {p_target[0] / p_target[2], p_target[1] / p_target[2], 1.0};
+    balloon_record rec;
+    memset(&rec, 0, sizeof rec);
+    rec.mesh = mesh;
+    rec.stops = stops;
+    rec.n_stops = 3;
+    s.stops = stops;
+    s.n_stops = 3;
+    s.on_step = record_balloon;
+    s.context = &rec;
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    TEST_CHECK(rec.n == 3, "recorded %d of 3 load levels", rec.n);
+    for (int i = 0; i < 3; i++) {
+        double l = rec.stretch[i], p_closed = balloon_pressure(lee_sacks, l, H / R);
+        double p_applied = stops[i] * p_target[2];
+        if (getenv("FINESSE_TEST_VERBOSE"))
+            printf("balloon %s: p %.6g  stretch FE %.5f (target %.5f)  closed-form p at FE stretch %.6g (%.3f %%)\n",
+                   lee_sacks ? "Lee-Sacks" : "neo-Hookean", p_applied, l, l_target[i], p_closed,
+                   100 * (p_closed - p_applied) / p_applied);
+        /* Issue 5: pressure vs stretch within 1 % (thin shell H/R = 0.01: the
+         * membrane theory's error is O(H/R); compressibility k/mu = 1e4). */
+        TEST_CLOSE(p_closed, p_applied, 0.0, 0.01, "balloon pressure vs stretch within 1 %");
+    }
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_balloon_neo_hookean(void)
+{
+    quiet();
+    balloon_case(0);
+}
+
+static void test_balloon_lee_sacks(void)
+{
+    quiet();
+    balloon_case(1);
+}
+
+TEST_MAIN(TEST(test_balloon_neo_hookean), TEST(test_balloon_lee_sacks))

@@ -1,0 +1,190 @@
+/* test_forward.c: the finesse-forward stage end to end, and the loads set up
+ * from region tags (CEF distribution).
+ */
+#include "loads.h"
+#include "log.h"
+#include "model.h"
+#include "surface_io.h"
+#include "test.h"
+
+#include "mesh_gen.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static const char *disc_case =
+    "[material]\n"
+    "model = neo-hookean\n"
+    "youngs_modulus = 1 MPa\n"
+    "poisson_ratio = 0.49\n"
+    "thickness = 0.39 mm\n"
+    "shell_nodes = ventricular\n"
+    "[loads]\n"
+    "pressure = 13.3 kPa\n"
+    "[solver]\n"
+    "analysis = static\n";
+
+static int write_disc(const char *dir, char *mesh_path, size_t size)
+{
+    fin_mesh *mesh = NULL;
+    /* normal -z (toward the "atrium" below): ventricular pressure pushes down */
+    int status = test_mesh_disc(12.0, 8, 5, 1, &mesh);
+    if (status)
+        return status;
+    snprintf(mesh_path, size, "%s/mesh.vtkhdf", dir);
+    status = fin_mesh_write(mesh, mesh_path, FIN_SPACE_LPS);
+    fin_mesh_destroy(&mesh);
+    return status;
+}
+
+static void test_forward_disc_end_to_end(void)
+{
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], ini[512], out[512], log[8192];
+    TEST_OK(write_disc(dir, mesh_path, sizeof mesh_path));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out, sizeof out, "%s/forward.vtkhdf", dir);
+    write_text(ini, disc_case);
+    int rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s -q", test_bin_dir(),
+                      mesh_path, ini, out);
+    TEST_CHECK(rc == 0, "finesse-forward exit %d: %s", rc, log);
+    fin_mesh *result = NULL;
+    TEST_OK(fin_mesh_read(out, &result));
+    fin_array *u = fin_mesh_point_array(result, "displacement");
+    fin_array *d = fin_mesh_point_array(result, "director");
+    fin_array *ts = fin_mesh_point_array(result, "thickness_stretch");
+    fin_array *e1 = fin_mesh_cell_array(result, "E1");
+    fin_array *e1n = fin_mesh_point_array(result, "E1");
+    fin_array *alpha = fin_mesh_cell_array(result, "eas_alpha");
+    TEST_CHECK(u && d && ts && e1 && e1n && alpha, "missing output arrays");
+    size_t centre = 4 * 9 + 4;
+    /* Same mesh as test_benchmarks' fast disc check: within 3 % of FEBio's -7.272 mm. */
+    TEST_CLOSE(u->reals[3 * centre + 2], -7.272, 0.0, 0.03, "224-quad disc apex (see test_benchmarks)");
+    /* Membrane strain at the apex of an inflated disc: positive, equibiaxial-ish. */
+    TEST_CHECK(e1n->reals[centre] > 0.0 && e1n->reals[centre] < 1.0, "apex E1 %g", e1n->reals[centre]);
+    /* Thickness thins under biaxial stretch (nearly incompressible). */
+    TEST_CHECK(ts->reals[centre] < 1.0 && ts->reals[centre] > 0.5, "apex thickness stretch %g",
+               ts->reals[centre]);
+    json_t *fw = json_object_get(result->metadata, "forward");
+    TEST_CHECK(fw != NULL, "no forward metadata");
+    json_t *hist = json_object_get(fw, "history"), *tot = json_object_get(fw, "totals");
+    TEST_CHECK(json_is_array(hist) && json_array_size(hist) >= 1, "no convergence history");
+    TEST_CHECK(json_integer_value(json_object_get(tot, "factorizations")) > 0, "no factorizations");
+    TEST_CHECK(json_object_get(fw, "settings") != NULL, "settings not recorded");
+    fin_mesh_destroy(&result);
+}
+
+static void test_forward_usage_and_failures(void)
+{
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], ini[512], out[512], log[8192];
+    int rc = test_run(log, sizeof log, "%s/finesse-forward -h", test_bin_dir());
+    TEST_CHECK(rc == 0 && strstr(log, "usage"), "-h: exit %d: %s", rc, log);
+    rc = test_run(log, sizeof log, "%s/finesse-forward", test_bin_dir());
+    TEST_CHECK(rc == 2, "no arguments: exit %d (2 expected)", rc);
+    TEST_OK(write_disc(dir, mesh_path, sizeof mesh_path));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out, sizeof out, "%s/forward.vtkhdf", dir);
+    write_text(ini, "[material]\nthicknes = 0.39 mm\n");
+    rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s", test_bin_dir(), mesh_path,
+                  ini, out);
+    TEST_CHECK(rc != 0 && strstr(log, "thicknes"), "bad key: exit %d: %s", rc, log);
+    TEST_CHECK(!test_file_exists(out), "output written despite a bad config");
+    /* No equilibrium above the membrane's limit pressure: clean failure, exit 1,
+     * no output, a message naming the step, time and element. */
+    write_text(ini, disc_case);
+    rc = test_run(log, sizeof log,
+                  "%s/finesse-forward %s -c %s -o %s -q --set loads.pressure=2MPa "
+                  "--set solver.static_min_step=1e-3 --set solver.max_iterations=12",
+                  test_bin_dir(), mesh_path, ini, out);
+    TEST_CHECK(rc == 1, "impossible load: exit %d (1 expected): %s", rc, log);
+    TEST_CHECK(strstr(log, "step") && strstr(log, "time") && strstr(log, "element"),
+               "failure message: %s", log);
+    TEST_CHECK(!test_file_exists(out), "output written despite the failure");
+}
+
+static void test_cef_distribution(void)
+{
+    /* Strip 4 x 1 (4 x 1 quads): annulus on y = 0, x = 0, x = 4; free edge y = 1.
+     * Annulus plane z = 0, cell normals +z, so the CEF points to -z; the free-edge
+     * nodes at x = 0, 4 carry half the share of the three inner ones. */
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    TEST_OK(test_mesh_strip(4.0, 1.0, 4, 1, &mesh));
+    fin_array *an = NULL, *fe = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an));
+    TEST_OK(fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe));
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        double x = mesh->points[3 * a], y = mesh->points[3 * a + 1];
+        an->ints[a] = y < 1e-12 || x < 1e-12 || x > 4 - 1e-12;
+        fe->ints[a] = y > 1 - 1e-12;
+    }
+    mesh->points[3 * 1 + 2] = 0.0;
+    TEST_OK(fin_model_create(mesh, &model));
+    double dir[3], length;
+    TEST_OK(fin_loads_cef(model, mesh, 6.0, dir, &length));
+    TEST_CLOSE(length, 4.0, 1e-12, 0.0, "free-edge length of the strip");
+    TEST_CLOSE(dir[2], -1.0, 1e-12, 0.0, "annulus plane normal toward the ventricle (-z)");
+    double total = 0.0;
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        total += model->force[6 * a + 2];
+        double x = mesh->points[3 * a];
+        if (fe->ints[a]) {
+            double share = (x < 1e-12 || x > 4 - 1e-12) ? 0.5 / 4.0 : 1.0 / 4.0;
+            TEST_CLOSE(model->force[6 * a + 2], -6.0 * share, 1e-12, 0.0, "length share");
+        } else
+            TEST_CLOSE(model->force[6 * a + 2], 0.0, 1e-15, 0.0, "no CEF off the free edge");
+    }
+    TEST_CLOSE(total, -6.0, 1e-12, 0.0, "total CEF");
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_forward_prescribed_annulus(void)
+{
+    /* Rim moved radially outward by 5 % (from a file, ramped), no pressure:
+     * the flat disc stretches homogeneously, u = 0.05 X at every node (the
+     * linear field is in the element space). */
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], disp[512], ini[512], out[512], log[8192];
+    TEST_OK(write_disc(dir, mesh_path, sizeof mesh_path));
+    fin_mesh *mesh = NULL, *result = NULL;
+    TEST_OK(fin_mesh_read(mesh_path, &mesh));
+    fin_array *u = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        for (int k = 0; k < 3; k++)
+            u->reals[3 * a + k] = 0.05 * mesh->points[3 * a + k];
+    snprintf(disp, sizeof disp, "%s/annulus_disp.vtkhdf", dir);
+    TEST_OK(fin_mesh_write(mesh, disp, FIN_SPACE_LPS));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out, sizeof out, "%s/forward.vtkhdf", dir);
+    write_text(ini, "[material]\nmodel = neo-hookean\n[loads]\npressure = 0 kPa\nannulus_motion = yes\n"
+                    "[solver]\nanalysis = static\n");
+    int rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s --annulus %s -q",
+                      test_bin_dir(), mesh_path, ini, out, disp);
+    TEST_CHECK(rc == 0, "finesse-forward exit %d: %s", rc, log);
+    TEST_OK(fin_mesh_read(out, &result));
+    fin_array *ru = fin_mesh_point_array(result, "displacement");
+    TEST_CHECK(ru != NULL, "no displacement");
+    double err = 0.0;
+    for (size_t a = 0; a < result->n_points; a++)
+        for (int k = 0; k < 3; k++)
+            err = fmax(err, fabs(ru->reals[3 * a + k] - 0.05 * result->points[3 * a + k]));
+    /* Newton to its tolerances on a homogeneous state: far below 1e-6 mm. */
+    TEST_CHECK(err <= 1e-6, "homogeneous stretch from the prescribed rim: max error %.3g mm", err);
+    fin_mesh_destroy(&mesh);
+    fin_mesh_destroy(&result);
+}
+
+TEST_MAIN(TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_usage_and_failures),
+          TEST(test_cef_distribution))
