@@ -266,6 +266,23 @@ int fin_enforcement_node_fields(const fin_enforcement *e, const fin_model *model
     return FIN_OK;
 }
 
+double fin_enforcement_gap_rms(const fin_enforcement *e)
+{
+    double sum = 0.0, area = 0.0;
+    for (size_t face = 0; face < e->n_faces; face++) {
+        if (!e->active[face])
+            continue;
+        for (int q = 0; q < 4; q++) {
+            const fin_enforce_point *p = &e->points[4 * face + (size_t)q];
+            if (p->triangle < 0)
+                continue;
+            sum += p->weight_area * p->gap * p->gap;
+            area += p->weight_area;
+        }
+    }
+    return area > 0.0 ? sqrt(sum / area) : 0.0;
+}
+
 static int compare_doubles(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;

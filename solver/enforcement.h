@@ -87,6 +87,9 @@ void fin_enforcement_augment(fin_enforcement *enforcement, double *change);
 int fin_enforcement_node_fields(const fin_enforcement *enforcement, const fin_model *model,
                                 double *gap, double *traction, int *omitted);
 
+/** Area-weighted RMS gap (mm) of the last assembly over the active points with a hit. */
+double fin_enforcement_gap_rms(const fin_enforcement *enforcement);
+
 /** Gap statistics of the last assembly over the active points with a hit. */
 void fin_enforcement_gap_stats(const fin_enforcement *enforcement, double *median_abs,
                                double *max_abs);

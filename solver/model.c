@@ -245,6 +245,8 @@ cleanup:
 
 void fin_model_apply_constraints(const fin_model *model, double *state, double lambda)
 {
+    if (model->hold_loads)
+        lambda = 1.0;
     for (size_t i = 0; i < 6 * model->n_nodes; i++)
         if (model->eq[i] < 0)
             state[i] = lambda * model->prescribed[i];
@@ -270,6 +272,9 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                        int tangent, double *energy, fin_assembly_info *info)
 {
     fin_model *m = model;
+    const double time = lambda; /* pseudo-time, passed to the hooks */
+    if (m->hold_loads)
+        lambda = 1.0;
     double t0 = omp_get_wtime(), total_energy = 0.0, force_scale = 0.0;
     int64_t failed = -1, worst = -1;
     double worst_ratio = INFINITY;
@@ -403,7 +408,7 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
         }
     }
     for (size_t h = 0; h < m->n_hooks && status == FIN_OK; h++)
-        status = m->hooks[h].assemble(m->hooks[h].context, m, state, lambda, R, tangent);
+        status = m->hooks[h].assemble(m->hooks[h].context, m, state, time, R, tangent);
     if (energy)
         *energy = total_energy;
     if (info) {

@@ -82,6 +82,9 @@ typedef struct fin_model {
     int threads;           /* OpenMP threads for assembly (0: default) */
     size_t n_hooks;
     fin_model_hook hooks[FIN_MODEL_MAX_HOOKS];
+    int hold_loads;        /* 1: pressure, forces and prescribed dofs stay at load factor 1
+                              whatever the pseudo-time, which then only drives the hooks
+                              (the enforcement step continues a closed valve) */
     /* counters */
     long assemblies;
     double seconds_assembly;

@@ -1,0 +1,389 @@
+/* enforce.c: finesse-enforce, FINESSE step 2: shape enforcement of the
+ * forward result onto the image-derived target surface (paper Section 2.1.2).
+ *
+ *   finesse-enforce FORWARD.vtkhdf TARGET -c CASE.ini -o enforced.vtkhdf
+ *                   [--annulus annulus_disp.vtkhdf] [--set section.key=value ...]
+ *
+ * Continues from the forward result (its displacement, director and EAS
+ * state; the loads of the case are rebuilt from the same settings and held
+ * at full value: pressure, CEF, annulus motion, chordae) and adds the
+ * enforcement traction t = (lambda + eps g) n_FE on every face that is not
+ * in an omitted region ([enforce] omit_regions).  The penalty is ramped in
+ * over the pseudo-time of the enforcement step (Newton with adaptive steps,
+ * newton.c); then augmented-Lagrangian passes update the multipliers
+ * (lambda <- lambda + eps g) and solve again at the full penalty until the
+ * relative change of the multiplier norm is below [enforce] al_tolerance,
+ * the RMS gap stops falling (by less than al_tolerance relative: the target
+ * cannot be matched closer, e.g. next to the fixed annulus or where the
+ * target's facets and the FE faces differ; further passes would only grow
+ * the multipliers there), or max_augmentations passes were made.  A pass
+ * that made the RMS gap larger is undone.  A pass that fails to converge is
+ * retried from the last converged state with the multiplier update halved
+ * (damped), up to 4 times; then the run stops at the last converged pass
+ * with a warning (the result is still the last converged state).
+ *
+ * Output: the reference mesh with "displacement" (from the reference,
+ * diastolic mesh), "director", E1/E2 (core/strain.h), point arrays
+ * "enforce_gap" (mm), "enforce_traction" (MPa), "enforce_omitted" (0/1), and
+ * metadata "enforce": settings, the automatic and used penalty, per
+ * augmentation the gap median/max, multiplier change, iterations and wall
+ * time, and totals.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "cli.h"
+#include "config.h"
+#include "enforcement.h"
+#include "log.h"
+#include "mesh.h"
+#include "model.h"
+#include "newton.h"
+#include "setup.h"
+#include "surface_io.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PROGRAM "finesse-enforce"
+#define MAX_SETS 64
+#define MAX_DAMPING 4
+
+typedef struct enforce_ctrl {
+    const char *forward_path;
+    const char *target_path;
+    const char *config_path;
+    const char *output_path;
+    const char *annulus_path;
+    const char *sets[MAX_SETS];
+    int n_sets;
+    int help;
+    int verbosity;
+} enforce_ctrl;
+
+static void usage(FILE *stream)
+{
+    fprintf(stream,
+            "usage: " PROGRAM " FORWARD.vtkhdf TARGET -c CASE.ini -o enforced.vtkhdf\n"
+            "                       [--annulus annulus_disp.vtkhdf] [--set section.key=value ...]\n"
+            "                       [-v] [-q] [-h]\n"
+            "Shape enforcement (FINESSE step 2): pull the forward result onto the target surface\n"
+            "with the penalty traction t = (lambda + eps g) n_FE, then augmented-Lagrangian passes.\n"
+            "  FORWARD              a finesse-forward result (displacement, director, eas_alpha)\n"
+            "  TARGET               the target surface (.vtk .vtp .stl .ply .vtkhdf), same frame\n"
+            "  -c, --config FILE    case settings ([enforce] and the loads of the forward run)\n"
+            "  -o, --output FILE    result (.vtkhdf), written atomically\n"
+            "  --annulus FILE       the annulus displacement the forward run used (annulus_motion)\n"
+            "  --set S.K=V          override one setting (repeatable)\n"
+            "  -v, -q               more / less output;  -h  this help\n");
+}
+
+static int parse(int argc, char **argv, enforce_ctrl *c)
+{
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    for (const char *arg; (arg = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, arg))
+            continue;
+        if (!strcmp(arg, "-c") || !strcmp(arg, "--config"))
+            fin_cli_value(&cli, &c->config_path, " needs a file name");
+        else if (!strcmp(arg, "-o") || !strcmp(arg, "--output"))
+            fin_cli_value(&cli, &c->output_path, " needs a file name");
+        else if (!strcmp(arg, "--annulus"))
+            fin_cli_value(&cli, &c->annulus_path, " needs a file name");
+        else if (!strcmp(arg, "--set")) {
+            const char *value = NULL;
+            if (fin_cli_value(&cli, &value, " needs section.key=value") &&
+                !fin_cli_add_set(c->sets, &c->n_sets, MAX_SETS, value))
+                fin_cli_error(&cli, "more than %d --set options", MAX_SETS);
+        } else if (fin_cli_is_option(arg))
+            fin_cli_unknown(&cli, arg);
+        else
+            fin_cli_positional(&cli, arg, 2, "FORWARD and TARGET");
+    }
+    c->help = cli.help;
+    c->verbosity = cli.verbosity;
+    if (c->help)
+        return FIN_OK;
+    if (fin_cli_require_positional(&cli, 2, "FORWARD and TARGET file names")) {
+        c->forward_path = cli.positional[0];
+        c->target_path = cli.positional[1];
+    }
+    if (!c->output_path)
+        fin_cli_error(&cli, "no output given (-o enforced.vtkhdf)");
+    return fin_cli_status(&cli);
+}
+
+/* One augmentation record for the metadata. */
+static json_t *pass_json(int pass, const fin_enforcement *e, const fin_newton_result *r,
+                         double change, double seconds, const char *outcome)
+{
+    double median = 0.0, maximum = 0.0;
+    fin_enforcement_gap_stats(e, &median, &maximum);
+    return json_pack("{s:i,s:s,s:f,s:f,s:f,s:I,s:I,s:I,s:f}", "pass", pass, "outcome", outcome,
+                     "gap_median_abs", median, "gap_max_abs", maximum, "multiplier_change", change,
+                     "iterations", (json_int_t)r->total_iterations, "steps", (json_int_t)r->n_steps,
+                     "points_without_hit", (json_int_t)e->misses, "wall_time", seconds);
+}
+
+static int run(const enforce_ctrl *c)
+{
+    int status = FIN_OK;
+    fin_config *cfg = NULL;
+    fin_mesh *forward = NULL, *out = NULL;
+    fin_model *model = NULL;
+    fin_enforcement *enforcement = NULL;
+    fin_newton_result result;
+    fin_setup_info setup;
+    double *saved_state = NULL, *saved_alpha = NULL, *saved_lambda = NULL;
+    double *gap = NULL, *traction = NULL;
+    int *omitted = NULL;
+    json_t *passes = json_array(), *meta = NULL;
+    double t_begin = omp_get_wtime();
+    memset(&result, 0, sizeof result);
+
+    if (c->config_path)
+        FIN_TRY(fin_config_read(c->config_path, &cfg));
+    else
+        FIN_TRY(fin_config_create_default(&cfg));
+    for (int i = 0; i < c->n_sets; i++)
+        FIN_TRY(fin_config_set(cfg, c->sets[i]));
+    FIN_TRY(fin_mesh_read(c->forward_path, &forward));
+    FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->annulus_path, &model, &setup));
+    FIN_TRY(fin_setup_read_state(model, forward, c->forward_path));
+
+    fin_enforcement_settings es = {
+        .penalty = fin_config_real(cfg, "enforce", "penalty"),
+        .penalty_scale = fin_config_real(cfg, "enforce", "penalty_scale"),
+        .ramp = fin_config_bool(cfg, "enforce", "ramp"),
+        .search_radius = fin_config_real(cfg, "enforce", "search_radius"),
+        .tension = fin_config_bool(cfg, "enforce", "tension"),
+    };
+    FIN_TRY(fin_enforcement_create(forward, model, c->target_path,
+                                   fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));
+    FIN_TRY(fin_model_add_hook(model, fin_enforcement_assemble, enforcement, 1));
+    model->hold_loads = 1;
+    FIN_TRY(fin_model_finalize(model));
+
+    size_t enforced_faces = 0;
+    for (size_t f = 0; f < enforcement->n_faces; f++)
+        enforced_faces += enforcement->active[f];
+    fin_info("%zu nodes, %zu equations; %zu of %zu faces enforced; target %zu triangles; "
+             "penalty %.4g MPa/mm (automatic E/h = %.4g MPa/mm)",
+             model->n_nodes, model->n_eq, enforced_faces, enforcement->n_faces,
+             enforcement->n_triangles, enforcement->penalty, enforcement->penalty_auto);
+
+    fin_newton_settings s;
+    fin_setup_newton_settings(cfg, &s);
+    int augmented = fin_config_bool(cfg, "enforce", "augmented");
+    double al_tolerance = fin_config_real(cfg, "enforce", "al_tolerance");
+    int max_augmentations = (int)fin_config_int(cfg, "enforce", "max_augmentations");
+
+    /* penalty solve, the penalty ramped in over the pseudo-time */
+    double t_pass = omp_get_wtime();
+    status = fin_newton_solve(model, &s, &result);
+    if (status != FIN_OK) {
+        fin_error(status, "%s: the penalty enforcement step did not converge: %s", c->forward_path,
+                  result.failure[0] ? result.failure : fin_last_error());
+        goto cleanup;
+    }
+    if (enforcement->hits == 0) {
+        status = fin_error(FIN_ERR_INPUT,
+                           "%s: no FE point found the target %s within the search radius %g mm: "
+                           "is the target in the same frame (LPS/RAS) and near the forward result?",
+                           c->forward_path, c->target_path, es.search_radius);
+        goto cleanup;
+    }
+    json_array_append_new(passes, pass_json(0, enforcement, &result, 0.0, omp_get_wtime() - t_pass,
+                                            "converged"));
+    long total_iterations = result.total_iterations, total_steps = (long)result.n_steps;
+    double seconds_solve = result.seconds_total;
+
+    /* augmented-Lagrangian passes at the full penalty */
+    int passes_done = 0, al_converged = !augmented;
+    double last_change = 0.0, rms_previous = fin_enforcement_gap_rms(enforcement);
+    const char *al_stop = augmented ? "max_augmentations reached" : "off";
+    size_t n_points = 4 * enforcement->n_faces;
+    saved_state = fin_malloc(6 * model->n_nodes * sizeof *saved_state);
+    saved_alpha = fin_malloc(model->n_elements * sizeof *saved_alpha);
+    saved_lambda = fin_malloc(n_points * sizeof *saved_lambda);
+    if (!saved_state || !saved_alpha || !saved_lambda) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (augmentation state)");
+        goto cleanup;
+    }
+    enforcement->ramp = 0;
+    fin_newton_settings sa = s;
+    sa.initial_step = 1.0; /* nothing ramps: one step, cut if it fails */
+    sa.max_step = 1.0;
+    for (int pass = 1; augmented && pass <= max_augmentations; pass++) {
+        memcpy(saved_state, model->state, 6 * model->n_nodes * sizeof *saved_state);
+        memcpy(saved_alpha, model->alpha, model->n_elements * sizeof *saved_alpha);
+        for (size_t q = 0; q < n_points; q++)
+            saved_lambda[q] = enforcement->points[q].lambda;
+        double change = 0.0;
+        fin_enforcement_augment(enforcement, &change);
+        last_change = change;
+        if (change <= al_tolerance) {
+            /* the multipliers have settled: keep the last converged state */
+            for (size_t q = 0; q < n_points; q++)
+                enforcement->points[q].lambda = saved_lambda[q];
+            al_converged = 1;
+            al_stop = "multiplier change below al_tolerance";
+            break;
+        }
+        int outcome = FIN_ERR_CONVERGENCE;
+        double damping = 1.0;
+        for (int attempt = 0; attempt <= MAX_DAMPING; attempt++) {
+            t_pass = omp_get_wtime();
+            fin_newton_result_free(&result);
+            memset(&result, 0, sizeof result);
+            fin_log_capture(1);
+            outcome = fin_newton_solve(model, &sa, &result);
+            fin_log_capture(0);
+            total_iterations += result.total_iterations;
+            total_steps += (long)result.n_steps;
+            seconds_solve += result.seconds_total;
+            if (outcome == FIN_OK)
+                break;
+            /* back to the last converged state with half the multiplier update */
+            damping *= 0.5;
+            memcpy(model->state, saved_state, 6 * model->n_nodes * sizeof *saved_state);
+            memcpy(model->alpha, saved_alpha, model->n_elements * sizeof *saved_alpha);
+            for (size_t q = 0; q < n_points; q++) {
+                fin_enforce_point *p = &enforcement->points[q];
+                p->lambda = saved_lambda[q] + 0.5 * (p->lambda - saved_lambda[q]);
+            }
+            fin_warning("augmentation %d did not converge (%s): retrying with the update damped by %g",
+                        pass, fin_last_error(), damping);
+        }
+        json_array_append_new(passes, pass_json(pass, enforcement, &result, change,
+                                                omp_get_wtime() - t_pass,
+                                                outcome == FIN_OK ? "converged" : "failed"));
+        if (outcome != FIN_OK) {
+            memcpy(model->state, saved_state, 6 * model->n_nodes * sizeof *saved_state);
+            memcpy(model->alpha, saved_alpha, model->n_elements * sizeof *saved_alpha);
+            for (size_t q = 0; q < n_points; q++)
+                enforcement->points[q].lambda = saved_lambda[q];
+            fin_warning("augmentation %d failed even damped: keeping the state of pass %d", pass,
+                        pass - 1);
+            al_stop = "augmentation failed to converge";
+            break;
+        }
+        double rms = fin_enforcement_gap_rms(enforcement);
+        if (rms > rms_previous * (1.0 - al_tolerance)) {
+            if (rms > rms_previous) {
+                /* this pass made the fit worse: undo it */
+                memcpy(model->state, saved_state, 6 * model->n_nodes * sizeof *saved_state);
+                memcpy(model->alpha, saved_alpha, model->n_elements * sizeof *saved_alpha);
+                for (size_t q = 0; q < n_points; q++)
+                    enforcement->points[q].lambda = saved_lambda[q];
+            } else
+                passes_done = pass;
+            al_converged = 1;
+            al_stop = "RMS gap no longer falling";
+            fin_progress("augmentation %d: RMS gap %.4g mm (was %.4g mm): no further improvement%s", pass,
+                         rms, rms_previous, rms > rms_previous ? ", pass undone" : "");
+            break;
+        }
+        rms_previous = rms;
+        passes_done = pass;
+        double median = 0.0, maximum = 0.0;
+        fin_enforcement_gap_stats(enforcement, &median, &maximum);
+        fin_progress("augmentation %d: multiplier change %.3g, |gap| median %.4g mm, max %.4g mm",
+                     pass, change, median, maximum);
+    }
+    /* fields at the final state (one assembly without tangent) */
+    FIN_TRY(fin_model_assemble(model, model->state, 1.0, NULL, 0, NULL, NULL));
+
+    FIN_TRY(fin_mesh_copy(forward, &out));
+    FIN_TRY(fin_setup_write_state(out, model));
+    gap = fin_malloc(model->n_nodes * sizeof *gap);
+    traction = fin_malloc(model->n_nodes * sizeof *traction);
+    omitted = fin_malloc(model->n_nodes * sizeof *omitted);
+    if (!gap || !traction || !omitted) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (enforcement fields)");
+        goto cleanup;
+    }
+    FIN_TRY(fin_enforcement_node_fields(enforcement, model, gap, traction, omitted));
+    fin_array *a = NULL;
+    FIN_TRY(fin_mesh_add_point_array(out, "enforce_gap", FIN_ARRAY_REAL, 1, &a));
+    memcpy(a->reals, gap, model->n_nodes * sizeof *gap);
+    FIN_TRY(fin_mesh_add_point_array(out, "enforce_traction", FIN_ARRAY_REAL, 1, &a));
+    memcpy(a->reals, traction, model->n_nodes * sizeof *traction);
+    FIN_TRY(fin_mesh_add_point_array(out, "enforce_omitted", FIN_ARRAY_INT, 1, &a));
+    memcpy(a->ints, omitted, model->n_nodes * sizeof *omitted);
+
+    double median = 0.0, maximum = 0.0;
+    fin_enforcement_gap_stats(enforcement, &median, &maximum);
+    meta = json_object();
+    json_t *totals = fin_setup_totals_json(&result, model);
+    json_object_set_new(totals, "wall_time", json_real(omp_get_wtime() - t_begin));
+    json_object_set_new(totals, "solve_wall_time", json_real(seconds_solve));
+    json_object_set_new(totals, "steps", json_integer(total_steps));
+    json_object_set_new(totals, "iterations", json_integer(total_iterations));
+    json_object_set_new(totals, "augmentations", json_integer(passes_done));
+    json_object_set_new(totals, "time_enforcement_search", json_real(enforcement->seconds_search));
+    json_object_set_new(meta, "settings", fin_config_to_json(cfg));
+    json_object_set_new(meta, "forward", json_string(c->forward_path));
+    json_object_set_new(meta, "target", json_string(c->target_path));
+    json_object_set_new(meta, "penalty", json_real(enforcement->penalty));
+    json_object_set_new(meta, "penalty_automatic", json_real(enforcement->penalty_auto));
+    json_object_set_new(meta, "faces_enforced", json_integer((json_int_t)enforced_faces));
+    json_object_set_new(meta, "points_without_hit", json_integer(enforcement->misses));
+    json_object_set_new(meta, "gap_median_abs", json_real(median));
+    json_object_set_new(meta, "gap_max_abs", json_real(maximum));
+    json_object_set_new(meta, "al_converged", json_boolean(al_converged));
+    json_object_set_new(meta, "al_last_change", json_real(last_change));
+    json_object_set_new(meta, "al_stop", json_string(al_stop));
+    json_object_set_new(meta, "gap_rms", json_real(fin_enforcement_gap_rms(enforcement)));
+    json_object_set_new(meta, "augmentation_history", passes);
+    passes = NULL;
+    json_object_set_new(meta, "totals", totals);
+    FIN_TRY(fin_mesh_set_metadata(out, "enforce", meta));
+    meta = NULL;
+    FIN_TRY(fin_setup_check_finite(out));
+    FIN_TRY(fin_mesh_write(out, c->output_path, FIN_SPACE_LPS));
+    if (enforcement->misses > 0)
+        fin_info("%ld enforced Gauss points found no target within %g mm (no traction there)",
+                 enforcement->misses, es.search_radius);
+    fin_info("enforced: |gap| median %.4g mm, max %.4g mm; %d augmentations%s; %ld iterations, %.3f s",
+             median, maximum, passes_done,
+             augmented ? (al_converged ? " (converged)" : " (tolerance not reached)") : "",
+             total_iterations, omp_get_wtime() - t_begin);
+cleanup:
+    json_decref(passes);
+    json_decref(meta);
+    fin_free(saved_state);
+    fin_free(saved_alpha);
+    fin_free(saved_lambda);
+    fin_free(gap);
+    fin_free(traction);
+    fin_free(omitted);
+    fin_newton_result_free(&result);
+    fin_enforcement_destroy(&enforcement);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&out);
+    fin_mesh_destroy(&forward);
+    fin_config_destroy(&cfg);
+    return status;
+}
+
+int main(int argc, char **argv)
+{
+    enforce_ctrl c;
+    memset(&c, 0, sizeof c);
+    fin_log_init(PROGRAM);
+    int status = parse(argc, argv, &c);
+    if (c.help) {
+        usage(stdout);
+        return 0;
+    }
+    if (status != FIN_OK) {
+        usage(stderr);
+        return 2;
+    }
+    fin_log_set_verbosity(c.verbosity);
+    return fin_cli_exit_code(run(&c));
+}

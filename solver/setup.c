@@ -1,0 +1,261 @@
+/* setup.c: the case's shell model from mesh and settings, and solver states
+ * in and out of result meshes (see setup.h).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "setup.h"
+
+#include "loads.h"
+#include "log.h"
+#include "material.h"
+#include "strain.h"
+#include "surface_io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+int fin_setup_material(const fin_config *cfg, fin_material *m)
+{
+    const char *model = fin_config_string(cfg, "material", "model");
+    memset(m, 0, sizeof *m);
+    m->density = fin_config_real(cfg, "material", "density");
+    double E = fin_config_real(cfg, "material", "youngs_modulus");
+    double nu = fin_config_real(cfg, "material", "poisson_ratio");
+    if (!strcmp(model, "lee-sacks") || !strcmp(model, "lee-sacks-uncoupled")) {
+        m->model = !strcmp(model, "lee-sacks") ? FIN_MATERIAL_LEE_SACKS
+                                                : FIN_MATERIAL_LEE_SACKS_UNCOUPLED;
+        m->c0 = fin_config_real(cfg, "material", "c0");
+        m->c1 = fin_config_real(cfg, "material", "c1");
+        m->c2 = fin_config_real(cfg, "material", "c2");
+        m->k = fin_config_real(cfg, "material", "k");
+        if (m->k == 0.0)
+            m->k = fin_config_real(cfg, "material", "k_over_c0") * m->c0;
+    } else {
+        m->model = !strcmp(model, "svk") ? FIN_MATERIAL_SVK : FIN_MATERIAL_NEO_HOOKEAN;
+        m->mu = E / (2.0 * (1.0 + nu));
+        m->lambda = E * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    }
+    char why[256] = "";
+    if (fin_material_check(m, why, sizeof why) != 0)
+        return fin_error(FIN_ERR_INPUT, "%s: [material]: %s", fin_config_path(cfg), why);
+    return FIN_OK;
+}
+
+static int add_point_vectors(fin_mesh *mesh, const char *name, int components, const double *v,
+                             size_t stride, size_t offset)
+{
+    fin_array *a = NULL;
+    FIN_CALL(fin_mesh_add_point_array(mesh, name, FIN_ARRAY_REAL, components, &a));
+    for (size_t i = 0; i < mesh->n_points; i++)
+        for (int k = 0; k < components; k++)
+            a->reals[(size_t)components * i + (size_t)k] = v[stride * i + offset + (size_t)k];
+    return FIN_OK;
+}
+
+int fin_setup_check_finite(const fin_mesh *mesh)
+{
+    const fin_array_list *lists[2] = {&mesh->point_data, &mesh->cell_data};
+    for (int l = 0; l < 2; l++)
+        for (size_t i = 0; i < lists[l]->count; i++) {
+            const fin_array *a = lists[l]->items[i];
+            if (a->type != FIN_ARRAY_REAL)
+                continue;
+            for (size_t j = 0; j < a->tuples * (size_t)a->components; j++)
+                if (!isfinite(a->reals[j]))
+                    return fin_error(FIN_ERR_NUMERIC, "result array %s: value %zu is not finite",
+                                     a->name, j);
+        }
+    return FIN_OK;
+}
+
+
+int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mesh_path,
+                    const char *annulus_path, fin_model **out, fin_setup_info *info)
+{
+    int status = FIN_OK;
+    fin_model *model = NULL;
+    fin_mesh *annulus = NULL;
+    const char *settings_name = fin_config_path(cfg)[0] ? fin_config_path(cfg) : "settings";
+    memset(info, 0, sizeof *info);
+    *out = NULL;
+    FIN_TRY(fin_model_create(mesh, &model));
+
+    fin_material material;
+    FIN_TRY(fin_setup_material(cfg, &material));
+    int points = (int)fin_config_int(cfg, "material", "thickness_points");
+    if (points != 2 && points != 3) {
+        status = fin_error(FIN_ERR_INPUT,
+                           "%s: [material] thickness_points = %d: the shell integrates with 2 or 3 points",
+                           settings_name, points);
+        goto cleanup;
+    }
+    const char *nodes = fin_config_string(cfg, "material", "shell_nodes");
+    double offset = !strcmp(nodes, "atrial") ? 1.0 : !strcmp(nodes, "ventricular") ? -1.0 : 0.0;
+    FIN_TRY(fin_model_set_section(model, 0, fin_config_real(cfg, "material", "thickness"), offset,
+                                  points, &material));
+
+    /* annulus: pinned or prescribed */
+    const double *prescribed = NULL;
+    if (fin_config_bool(cfg, "loads", "annulus_motion")) {
+        if (!annulus_path) {
+            status = fin_error(FIN_ERR_USAGE, "[loads] annulus_motion = yes needs --annulus annulus_disp.vtkhdf");
+            goto cleanup;
+        }
+        FIN_TRY(fin_mesh_read(annulus_path, &annulus));
+        /* finesse-annulus writes "annulus_displacement"; a plain "displacement" is accepted too */
+        fin_array *u = fin_mesh_point_array(annulus, "annulus_displacement");
+        if (!u)
+            u = fin_mesh_point_array(annulus, "displacement");
+        if (!u || u->type != FIN_ARRAY_REAL || u->components != 3 || annulus->n_points != mesh->n_points) {
+            status = fin_error(FIN_ERR_INPUT,
+                               "%s: expected a point array \"annulus_displacement\" (3 components) on the %zu points of %s",
+                               annulus_path, mesh->n_points, mesh_path);
+            goto cleanup;
+        }
+        prescribed = u->reals;
+    } else if (annulus_path)
+        fin_warning("--annulus given but [loads] annulus_motion = no: the annulus is pinned");
+    FIN_TRY(fin_loads_constrain_tagged(model, mesh, "annulus", prescribed, &info->annulus_nodes));
+    info->annulus_prescribed = prescribed != NULL;
+    if (info->annulus_nodes == 0) {
+        status = fin_error(FIN_ERR_INPUT, "%s: no node is tagged \"annulus\": nothing holds the leaflets",
+                           mesh_path);
+        goto cleanup;
+    }
+    if (fin_config_bool(cfg, "loads", "prescribed_free_edge")) {
+        status = fin_error(FIN_ERR_INPUT, "%s: [loads] prescribed_free_edge is not implemented yet", settings_name);
+        goto cleanup;
+    }
+    if (fin_config_bool(cfg, "chordae", "enabled")) {
+        status = fin_error(FIN_ERR_INPUT,
+                           "%s: [chordae] enabled = yes: chordae springs are not implemented in the stages yet",
+                           settings_name);
+        goto cleanup;
+    }
+    double sign = !strcmp(fin_config_string(cfg, "loads", "pressure_face"), "atrial") ? -1.0 : 1.0;
+    model->pressure = sign * fin_config_real(cfg, "loads", "pressure");
+    info->cef_force = fin_config_real(cfg, "loads", "cef_force");
+    if (info->cef_force > 0.0)
+        FIN_TRY(fin_loads_cef(model, mesh, info->cef_force, info->cef_direction,
+                              &info->cef_free_edge_length));
+    model->threads = (int)fin_config_int(cfg, "solver", "threads");
+    *out = model;
+    model = NULL;
+cleanup:
+    fin_mesh_destroy(&annulus);
+    fin_model_destroy(&model);
+    return status;
+}
+
+void fin_setup_newton_settings(const fin_config *cfg, fin_newton_settings *s)
+{
+    fin_newton_settings_default(s);
+    s->displacement_tolerance = fin_config_real(cfg, "solver", "displacement_tolerance");
+    s->energy_tolerance = fin_config_real(cfg, "solver", "energy_tolerance");
+    s->residual_tolerance = fin_config_real(cfg, "solver", "residual_tolerance");
+    if (s->energy_tolerance == 0.0)
+        s->energy_tolerance = INFINITY;
+    if (s->residual_tolerance == 0.0)
+        s->residual_tolerance = INFINITY;
+    s->line_search_tolerance = fin_config_bool(cfg, "solver", "line_search")
+                                   ? fin_config_real(cfg, "solver", "line_search_tolerance")
+                                   : 0.0;
+    s->max_iterations = (int)fin_config_int(cfg, "solver", "max_iterations");
+    s->target_iterations = (int)fin_config_int(cfg, "solver", "target_iterations");
+    s->initial_step = fin_config_real(cfg, "solver", "static_initial_step");
+    s->min_step = fin_config_real(cfg, "solver", "static_min_step");
+    s->max_step = fin_config_real(cfg, "solver", "static_max_step");
+    s->max_increment = fin_config_real(cfg, "solver", "max_increment");
+    const char *ls = fin_config_string(cfg, "solver", "linear_solver");
+    s->solver = !strcmp(ls, "cholmod")   ? FIN_SOLVER_CHOLMOD
+                : !strcmp(ls, "umfpack") ? FIN_SOLVER_UMFPACK
+                                         : FIN_SOLVER_AUTO;
+}
+
+int fin_setup_write_state(fin_mesh *out, const fin_model *model)
+{
+    int status = FIN_OK;
+    double *d = NULL, *current = NULL;
+    FIN_TRY(add_point_vectors(out, "displacement", 3, model->state, 6, 0));
+    d = fin_malloc(3 * model->n_nodes * sizeof *d);
+    if (!d) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (output)");
+        goto cleanup;
+    }
+    fin_array *stretch = NULL;
+    FIN_TRY(fin_mesh_add_point_array(out, "thickness_stretch", FIN_ARRAY_REAL, 1, &stretch));
+    for (size_t a = 0; a < model->n_nodes; a++) {
+        double l = 0.0;
+        for (int k = 0; k < 3; k++) {
+            d[3 * a + k] = model->D[3 * a + k] + model->state[6 * a + 3 + k];
+            l += d[3 * a + k] * d[3 * a + k];
+        }
+        stretch->reals[a] = sqrt(l);
+    }
+    FIN_TRY(add_point_vectors(out, "director", 3, d, 3, 0));
+    FIN_TRY(add_point_vectors(out, "director_reference", 3, model->D, 3, 0));
+    fin_array *alpha = NULL;
+    FIN_TRY(fin_mesh_add_cell_array(out, "eas_alpha", FIN_ARRAY_REAL, 1, &alpha));
+    memcpy(alpha->reals, model->alpha, model->n_elements * sizeof *alpha->reals);
+    FIN_TRY(fin_mesh_current_points(out, &current));
+    FIN_TRY(fin_strain_mesh(out, current));
+cleanup:
+    fin_free(d);
+    fin_free(current);
+    return status;
+}
+
+int fin_setup_read_state(fin_model *model, const fin_mesh *result, const char *path)
+{
+    const fin_array *u = fin_mesh_point_array(result, "displacement");
+    if (!u || u->type != FIN_ARRAY_REAL || u->components != 3 || u->tuples != model->n_nodes)
+        return fin_error(FIN_ERR_INPUT, "%s: expected a point array \"displacement\" (3 components) "
+                         "on %zu points: is it a finesse-forward result?", path, model->n_nodes);
+    const fin_array *d = fin_mesh_point_array(result, "director");
+    const fin_array *alpha = fin_mesh_cell_array(result, "eas_alpha");
+    for (size_t a = 0; a < model->n_nodes; a++)
+        for (int k = 0; k < 3; k++) {
+            model->state[6 * a + (size_t)k] = u->reals[3 * a + (size_t)k];
+            if (d && d->type == FIN_ARRAY_REAL && d->components == 3)
+                model->state[6 * a + 3 + (size_t)k] = d->reals[3 * a + (size_t)k] - model->D[3 * a + (size_t)k];
+        }
+    if (alpha && alpha->type == FIN_ARRAY_REAL && alpha->tuples == model->n_elements)
+        for (size_t e = 0; e < model->n_elements; e++)
+            model->alpha[e] = model->alpha_trial[e] = alpha->reals[e];
+    return FIN_OK;
+}
+
+json_t *fin_setup_history_json(const fin_newton_result *result)
+{
+    json_t *steps = json_array();
+    for (size_t i = 0; i < result->n_steps; i++) {
+        const fin_step_record *r = &result->steps[i];
+        json_array_append_new(steps, json_pack("{s:f,s:f,s:i,s:i,s:f,s:f,s:f,s:f}", "time", r->time,
+                                               "dt", r->dt, "iterations", r->iterations, "cuts",
+                                               r->cuts, "residual", r->residual, "energy",
+                                               r->energy, "displacement", r->displacement,
+                                               "wall_time", r->seconds));
+    }
+    return steps;
+}
+
+json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *model)
+{
+    json_t *totals = json_object();
+    json_object_set_new(totals, "solve_wall_time", json_real(result->seconds_total));
+    json_object_set_new(totals, "steps", json_integer((json_int_t)result->n_steps));
+    json_object_set_new(totals, "iterations", json_integer(result->total_iterations));
+    json_object_set_new(totals, "failed_attempts", json_integer(result->failed_attempts));
+    json_object_set_new(totals, "assemblies", json_integer(result->assemblies));
+    json_object_set_new(totals, "factorizations", json_integer(result->solver.factorizations));
+    json_object_set_new(totals, "symbolic_analyses", json_integer(result->solver.symbolic_analyses));
+    json_object_set_new(totals, "time_assembly", json_real(result->seconds_assembly));
+    json_object_set_new(totals, "time_factorization",
+                        json_real(result->solver.seconds_factor + result->solver.seconds_symbolic));
+    json_object_set_new(totals, "time_solve", json_real(result->solver.seconds_solve));
+    json_object_set_new(totals, "linear_solver",
+                        json_string(result->solver.last_method ? result->solver.last_method : ""));
+    json_object_set_new(totals, "equations", json_integer((json_int_t)model->n_eq));
+    return totals;
+}

@@ -1,0 +1,66 @@
+/* setup.h: building the shell model of a case from its mesh and settings,
+ * and writing a solver state back into a result mesh.  Shared by
+ * finesse-forward (which closes the valve from the reference state) and
+ * finesse-enforce (which continues from the forward result with the same
+ * loads held), so that both stages build exactly the same model.
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#ifndef FIN_SETUP_H
+#define FIN_SETUP_H
+
+#include "config.h"
+#include "mesh.h"
+#include "model.h"
+#include "newton.h"
+
+#include <jansson.h>
+
+/** What fin_setup_model did (for messages and metadata). */
+typedef struct fin_setup_info {
+    size_t annulus_nodes;      /* nodes constrained on the annulus */
+    int annulus_prescribed;    /* 1: moved by the annulus file, 0: pinned */
+    double cef_force;          /* N (0: none) */
+    double cef_direction[3];   /* unit, toward the ventricle */
+    double cef_free_edge_length; /* mm */
+} fin_setup_info;
+
+/** The material of [material] (validated). */
+int fin_setup_material(const fin_config *config, fin_material *material);
+
+/**
+ * The model of @p mesh with the case's section, annulus constraint (pinned,
+ * or prescribed from @p annulus_path: point array "annulus_displacement" or
+ * "displacement" on the mesh's points), follower pressure and CEF.  Not
+ * finalized: the caller adds hooks or constraints and calls
+ * fin_model_finalize.  @p mesh_path names the mesh in messages.
+ */
+int fin_setup_model(const fin_config *config, const fin_mesh *mesh, const char *mesh_path,
+                    const char *annulus_path, fin_model **out, fin_setup_info *info);
+
+/** Newton settings from [solver]. */
+void fin_setup_newton_settings(const fin_config *config, fin_newton_settings *settings);
+
+/**
+ * Write the model state into @p out (a copy of the model's mesh): point
+ * arrays "displacement", "director", "director_reference",
+ * "thickness_stretch", cell array "eas_alpha", and the strains of
+ * core/strain.h at the current configuration.
+ */
+int fin_setup_write_state(fin_mesh *out, const fin_model *model);
+
+/**
+ * Start the model from a stage result @p result (same mesh): its
+ * "displacement", "director" (optional) and "eas_alpha" (optional) arrays.
+ */
+int fin_setup_read_state(fin_model *model, const fin_mesh *result, const char *path);
+
+/** Solver totals of a Newton result as JSON (wall times, counts, split of the time). */
+json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *model);
+/** The per-step history as a JSON array. */
+json_t *fin_setup_history_json(const fin_newton_result *result);
+
+/** FIN_ERR_NUMERIC naming the array and value if any real array holds a non-finite value. */
+int fin_setup_check_finite(const fin_mesh *mesh);
+
+#endif /* FIN_SETUP_H */
