@@ -170,8 +170,10 @@ const fin_config_key fin_config_schema[] = {
 
     /* --- [contact]: leaflet-leaflet contact (issue 6). */
     BOOL("contact", "enabled", "no", "Frictionless contact between leaflets and of a leaflet with itself."),
-    REAL("contact", "penalty_scale", NONE, "1", POSITIVE, "Factor on the automatic contact penalty (from stiffness, thickness and element size)."),
-    REAL("contact", "search_radius", LENGTH, "1 mm", POSITIVE, "Largest distance at which a contact pair is sought."),
+    REAL("contact", "penalty_scale", NONE, "10", POSITIVE, "Factor on the automatic contact penalty E / h (MPa/mm; E the material's small-strain Young's modulus, h the thickness): penetration h p / (scale E) under a contact pressure p."),
+    REAL("contact", "search_radius", LENGTH, "0 mm", NONNEGATIVE, "Largest distance at which a contact pair is sought; 0: twice the thickness (keep it below exclude_factor x thickness, or a bent sheet touches its own neighbouring faces)."),
+    INT("contact", "exclude_rings", "1", "[0,100]", "Rings of faces around a node's own faces that it never contacts."),
+    REAL("contact", "exclude_factor", NONE, "3", NONNEGATIVE, "A node never contacts faces reachable from its own through faces within this many mean thicknesses of it (0: off)."),
     BOOL("contact", "augmented", "no", "Augmented-Lagrangian passes after the penalty solution."),
     REAL("contact", "al_tolerance", NONE, "0.1", "(0,1]", "Relative change of the contact multipliers that ends the augmentations."),
     INT("contact", "max_augmentations", "10", "[0,inf)", "Most augmented-Lagrangian passes."),

@@ -137,9 +137,10 @@ static int run(const forward_ctrl *c)
     if (strcmp(analysis, "static") != 0)
         fin_warning("[solver] analysis = %s is not implemented yet: running a static analysis (no inertia)",
                     analysis);
-    fin_info("%zu nodes, %zu elements, %zu equations, %zu annulus nodes%s", model->n_nodes,
+    fin_info("%zu nodes, %zu elements, %zu equations, %zu annulus nodes%s, %zu chordae%s", model->n_nodes,
              model->n_elements, model->n_eq, setup.annulus_nodes,
-             setup.annulus_prescribed ? " (prescribed)" : " (pinned)");
+             setup.annulus_prescribed ? " (prescribed)" : " (pinned)", setup.chordae,
+             setup.contact ? ", contact" : "");
     status = fin_newton_solve(model, &s, &result);
     if (status != FIN_OK)
         goto cleanup;
@@ -147,7 +148,13 @@ static int run(const forward_ctrl *c)
     /* output */
     FIN_TRY(fin_mesh_copy(mesh, &out));
     FIN_TRY(fin_setup_write_state(out, model));
+    json_t *contact_json = NULL;
+    FIN_TRY(fin_setup_contact_output(out, model, &contact_json));
     json_t *meta = json_object();
+    if (contact_json)
+        json_object_set_new(meta, "contact", contact_json);
+    if (setup.chordae)
+        json_object_set_new(meta, "chordae", json_integer((json_int_t)setup.chordae));
     json_t *totals = fin_setup_totals_json(&result, model);
     json_object_set_new(totals, "wall_time", json_real(omp_get_wtime() - t_begin));
     json_object_set_new(meta, "settings", fin_config_to_json(cfg));
@@ -166,6 +173,11 @@ static int run(const forward_ctrl *c)
     FIN_TRY(fin_mesh_set_metadata(out, "forward", meta));
     FIN_TRY(fin_setup_check_finite(out));
     FIN_TRY(fin_mesh_write(out, c->output_path, FIN_SPACE_LPS));
+    if (contact_json)
+        fin_info("contact: area %.4g mm^2, coaptation length %.4g mm, min gap %.4g mm",
+                 json_real_value(json_object_get(contact_json, "contact_area")),
+                 json_real_value(json_object_get(contact_json, "coaptation_length")),
+                 json_real_value(json_object_get(contact_json, "min_gap")));
     fin_info("converged: %zu steps, %ld iterations, %ld factorizations, %.3f s (assembly %.3f s, "
              "factorization %.3f s, solve %.3f s)",
              result.n_steps, result.total_iterations, result.solver.factorizations,

@@ -8,6 +8,11 @@
  * the scatter matrix) oriented so that n . sum(cell normals) < 0, i.e. toward
  * the ventricle.  A node tagged free_edge without a free-edge segment gets
  * no force.
+ * Chordae (fin_loads_chordae): the finesse-chordae JSON of finesse-synth
+ * (docs/readme/meshing.md); each chord joins the free_edge node nearest to
+ * its insertion point to its papillary tip (a fixed point), rest length the
+ * reference distance between that node and the tip, force-stretch law of
+ * [chordae] (spring.h).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -15,6 +20,8 @@
 
 #include "geom.h"
 #include "log.h"
+
+#include <jansson.h>
 
 #include <math.h>
 #include <stdlib.h>
@@ -165,5 +172,142 @@ cleanup:
     fin_free(edges);
     fin_free(share);
     fin_free(ring);
+    return status;
+}
+
+int fin_loads_free_edge_segments(const fin_mesh *mesh, int64_t **segments, size_t *count)
+{
+    int status = FIN_OK;
+    int *fe = NULL;
+    int64_t *edges = NULL, *out = NULL;
+    size_t n_fe = 0, n_edges = 0, n_out = 0;
+    *segments = NULL;
+    *count = 0;
+    FIN_TRY(fin_loads_tagged_nodes(mesh, "free_edge", &fe, &n_fe));
+    edges = fin_malloc(2 * (size_t)mesh->offsets[mesh->n_cells] * sizeof *edges + 1);
+    out = fin_malloc(2 * (size_t)mesh->offsets[mesh->n_cells] * sizeof *out + 1);
+    if (!edges || !out) {
+        status = fin_error(FIN_ERR_MEMORY, "free edge: out of memory");
+        goto cleanup;
+    }
+    for (size_t e = 0; e < mesh->n_cells; e++) {
+        size_t m = fin_mesh_cell_size(mesh, e);
+        const int64_t *c = fin_mesh_cell_points(mesh, e);
+        for (size_t k = 0; k < m; k++) {
+            int64_t a = c[k], b = c[(k + 1) % m];
+            if (a == b)
+                continue;
+            edges[2 * n_edges] = a < b ? a : b;
+            edges[2 * n_edges + 1] = a < b ? b : a;
+            n_edges++;
+        }
+    }
+    qsort(edges, n_edges, 2 * sizeof *edges, compare_edge);
+    for (size_t i = 0; i < n_edges;) {
+        size_t j = i + 1;
+        while (j < n_edges && compare_edge(edges + 2 * i, edges + 2 * j) == 0)
+            j++;
+        int64_t a = edges[2 * i], b = edges[2 * i + 1];
+        if (j == i + 1 && fe[a] && fe[b]) {
+            out[2 * n_out] = a;
+            out[2 * n_out + 1] = b;
+            n_out++;
+        }
+        i = j;
+    }
+    *segments = out;
+    *count = n_out;
+    out = NULL;
+cleanup:
+    fin_free(fe);
+    fin_free(edges);
+    fin_free(out);
+    return status;
+}
+
+int fin_loads_chordae(fin_model *model, const fin_mesh *mesh, const char *path,
+                      const fin_spring_law *law, size_t *count)
+{
+    int status = FIN_OK;
+    int *fe = NULL;
+    size_t n_fe = 0, added = 0;
+    json_error_t jerr;
+    json_t *root = json_load_file(path, 0, &jerr);
+    if (count)
+        *count = 0;
+    if (!root)
+        return fin_error(FIN_ERR_INPUT, "%s:%d: chordae file: %s", path, jerr.line, jerr.text);
+    json_t *tips = json_object_get(root, "papillary_tips");
+    json_t *list = json_object_get(root, "chordae");
+    const char *format = json_string_value(json_object_get(root, "format"));
+    if (!format || strcmp(format, "finesse-chordae") != 0 || !json_is_array(tips) ||
+        !json_is_array(list)) {
+        status = fin_error(FIN_ERR_FORMAT,
+                           "%s: not a finesse-chordae file (keys format, papillary_tips, chordae)", path);
+        goto cleanup;
+    }
+    char why[256] = "";
+    if (fin_spring_law_check(law, why, sizeof why) != 0) {
+        status = fin_error(FIN_ERR_INPUT, "[chordae]: %s", why);
+        goto cleanup;
+    }
+    FIN_TRY(fin_loads_tagged_nodes(mesh, "free_edge", &fe, &n_fe));
+    if (n_fe == 0 && json_array_size(list) > 0) {
+        status = fin_error(FIN_ERR_INPUT, "chordae (%s): the mesh has no node tagged free_edge", path);
+        goto cleanup;
+    }
+    for (size_t c = 0; c < json_array_size(list); c++) {
+        json_t *chord = json_array_get(list, c);
+        json_t *ins = json_object_get(chord, "insertion");
+        json_t *tip_index = json_object_get(chord, "tip");
+        double p[3], tip[3];
+        if (!json_is_array(ins) || json_array_size(ins) != 3 || !json_is_integer(tip_index) ||
+            json_integer_value(tip_index) < 0 ||
+            (size_t)json_integer_value(tip_index) >= json_array_size(tips)) {
+            status = fin_error(FIN_ERR_FORMAT, "%s: chord %zu: expected \"insertion\" [x, y, z] and "
+                               "a \"tip\" index below %zu", path, c, json_array_size(tips));
+            goto cleanup;
+        }
+        json_t *pos = json_object_get(json_array_get(tips, (size_t)json_integer_value(tip_index)),
+                                      "position");
+        if (!json_is_array(pos) || json_array_size(pos) != 3) {
+            status = fin_error(FIN_ERR_FORMAT, "%s: papillary tip %lld: expected \"position\" [x, y, z]",
+                               path, (long long)json_integer_value(tip_index));
+            goto cleanup;
+        }
+        for (int k = 0; k < 3; k++) {
+            p[k] = json_number_value(json_array_get(ins, (size_t)k));
+            tip[k] = json_number_value(json_array_get(pos, (size_t)k));
+        }
+        int64_t best = -1;
+        double bd = INFINITY;
+        for (size_t a = 0; a < mesh->n_points; a++)
+            if (fe[a]) {
+                double d = fin_geom_distance2(mesh->points + 3 * a, p);
+                if (d < bd) {
+                    bd = d;
+                    best = (int64_t)a;
+                }
+            }
+        fin_model_spring sp;
+        memset(&sp, 0, sizeof sp);
+        sp.node = best;
+        sp.node_b = -1;
+        memcpy(sp.anchor, tip, sizeof tip);
+        sp.rest_length = sqrt(fin_geom_distance2(mesh->points + 3 * best, tip));
+        sp.law = *law;
+        if (!(sp.rest_length > 0.0)) {
+            status = fin_error(FIN_ERR_INPUT, "%s: chord %zu: node %lld lies on its papillary tip",
+                               path, c, (long long)best);
+            goto cleanup;
+        }
+        FIN_TRY(fin_model_add_spring(model, &sp));
+        added++;
+    }
+    if (count)
+        *count = added;
+cleanup:
+    fin_free(fe);
+    json_decref(root);
     return status;
 }

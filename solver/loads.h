@@ -37,4 +37,20 @@ int fin_loads_constrain_tagged(fin_model *model, const fin_mesh *mesh, const cha
 int fin_loads_cef(fin_model *model, const fin_mesh *mesh, double total_force, double direction[3],
                   double *length);
 
+/**
+ * The free-edge segments of @p mesh: boundary edges (used by one cell) with
+ * both end nodes tagged "free_edge", as node pairs (*segments: 2 per
+ * segment, fin_free it; NULL when none).
+ */
+int fin_loads_free_edge_segments(const fin_mesh *mesh, int64_t **segments, size_t *count);
+
+/**
+ * Chordae from the finesse-chordae JSON file @p path: for each chord a
+ * tension-only spring (law @p law) from the free_edge node nearest to its
+ * "insertion" point to its papillary tip (fixed), rest length the reference
+ * distance node-tip.  *@p count (may be NULL): the springs added.
+ */
+int fin_loads_chordae(fin_model *model, const fin_mesh *mesh, const char *path,
+                      const fin_spring_law *law, size_t *count);
+
 #endif /* FIN_LOADS_H */

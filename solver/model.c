@@ -10,6 +10,12 @@
  * pressure stiffness enters with a minus sign (R = f_int - f_ext).  Nodal
  * forces and springs are added serially (few entries), then the hooks
  * (enforcement, contact) in the order they were added.
+ * Contact (contact.h, only when model->contact is set): FIRST the search at
+ * x = X + u (fin_contact_update); when a tangent is wanted and an active pair
+ * lies outside the pattern, the pattern is rebuilt from the element, spring
+ * and current contact candidate blocks (a new fin_sparse: sparse.c
+ * recognises the new pattern by its hash and analyses it again); after the
+ * springs, the contact residual, energy and tangent blocks (serial).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -136,6 +142,8 @@ void fin_model_destroy(fin_model **model)
     fin_free(m->pressure_on);
     fin_free(m->force);
     fin_free(m->springs);
+    fin_contact_destroy(&m->contact);
+    fin_free(m->contact_x);
     fin_sparse_destroy(&m->K);
     fin_free(m);
     *model = NULL;
@@ -195,26 +203,20 @@ static void element_equations(const fin_model *m, size_t e, int64_t eq[24])
         }
 }
 
-int fin_model_finalize(fin_model *model)
+/* Build the tangent pattern: element, spring and (with contact) the blocks
+ * of the contact candidates of the last search; then mark them. */
+static int build_pattern(fin_model *model)
 {
     int status = FIN_OK;
-    int64_t *offsets = NULL, *eqs = NULL;
-    size_t n = 0;
-    for (size_t i = 0; i < 6 * model->n_nodes; i++)
-        if (model->eq[i] >= 0)
-            model->eq[i] = (int64_t)n++;
-    model->n_eq = n;
-    if (n == 0)
-        return fin_error(FIN_ERR_INPUT, "model: every dof is constrained");
-    if (model->n_sections == 0)
-        return fin_error(FIN_ERR_INTERNAL, "model: no section set");
-    for (size_t e = 0; e < model->n_elements; e++)
-        if ((size_t)model->element_section[e] >= model->n_sections)
-            return fin_error(FIN_ERR_INPUT, "model: element %zu: section %d not set", e,
-                             model->element_section[e]);
-    size_t nb = model->n_elements + model->n_springs;
+    int64_t *offsets = NULL, *eqs = NULL, *c_offsets = NULL, *c_eqs = NULL;
+    size_t nc = 0, nc_eqs = 0;
+    if (model->contact) {
+        FIN_TRY(fin_contact_pattern_blocks(model->contact, model->eq, &nc, &c_offsets, &c_eqs));
+        nc_eqs = nc ? (size_t)c_offsets[nc] : 0;
+    }
+    size_t nb = model->n_elements + model->n_springs + nc;
     offsets = fin_malloc((nb + 1) * sizeof *offsets);
-    eqs = fin_malloc((24 * model->n_elements + 6 * model->n_springs + 1) * sizeof *eqs);
+    eqs = fin_malloc((24 * model->n_elements + 6 * model->n_springs + nc_eqs + 1) * sizeof *eqs);
     if (!offsets || !eqs) {
         status = fin_error(FIN_ERR_MEMORY, "model: out of memory (pattern)");
         goto cleanup;
@@ -235,12 +237,77 @@ int fin_model_finalize(fin_model *model)
                 eqs[p++] = model->eq[6 * sp->node_b + k];
         offsets[model->n_elements + s + 1] = (int64_t)p;
     }
+    for (size_t b = 0; b < nc; b++) {
+        for (int64_t i = c_offsets[b]; i < c_offsets[b + 1]; i++)
+            eqs[p++] = c_eqs[i];
+        offsets[model->n_elements + model->n_springs + b + 1] = (int64_t)p;
+    }
     fin_sparse_destroy(&model->K);
-    FIN_TRY(fin_sparse_create(n, nb, offsets, eqs, &model->K));
+    FIN_TRY(fin_sparse_create(model->n_eq, nb, offsets, eqs, &model->K));
+    if (model->contact)
+        FIN_TRY(fin_contact_pattern_mark(model->contact));
 cleanup:
     fin_free(offsets);
     fin_free(eqs);
+    fin_free(c_offsets);
+    fin_free(c_eqs);
     return status;
+}
+
+int fin_model_set_contact(fin_model *model, fin_contact *contact)
+{
+    fin_contact_destroy(&model->contact);
+    fin_free(model->contact_x);
+    model->contact_x = NULL;
+    model->contact = contact;
+    if (!contact)
+        return FIN_OK;
+    model->contact_x = fin_malloc(3 * model->n_nodes * sizeof *model->contact_x);
+    if (!model->contact_x) {
+        fin_contact_destroy(&model->contact);
+        return fin_error(FIN_ERR_MEMORY, "model: out of memory (contact)");
+    }
+    return FIN_OK;
+}
+
+int fin_model_accept_contact(fin_model *model)
+{
+    return model->contact ? fin_contact_accept(model->contact) : FIN_OK;
+}
+
+/* The contact search at state q. */
+static int contact_update(fin_model *m, const double *state)
+{
+    for (size_t a = 0; a < m->n_nodes; a++)
+        for (int k = 0; k < 3; k++)
+            m->contact_x[3 * a + (size_t)k] = m->X[3 * a + (size_t)k] + state[6 * a + (size_t)k];
+    return fin_contact_update(m->contact, m->contact_x, NULL);
+}
+
+int fin_model_finalize(fin_model *model)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < 6 * model->n_nodes; i++)
+        if (model->eq[i] >= 0)
+            model->eq[i] = (int64_t)n++;
+    model->n_eq = n;
+    if (n == 0)
+        return fin_error(FIN_ERR_INPUT, "model: every dof is constrained");
+    if (model->n_sections == 0)
+        return fin_error(FIN_ERR_INTERNAL, "model: no section set");
+    for (size_t e = 0; e < model->n_elements; e++)
+        if ((size_t)model->element_section[e] >= model->n_sections)
+            return fin_error(FIN_ERR_INPUT, "model: element %zu: section %d not set", e,
+                             model->element_section[e]);
+    if (model->contact) {
+        for (size_t i = 0; i < model->n_sections; i++)
+            if (model->sections[i].shell.node_offset != 0.0)
+                return fin_error(FIN_ERR_INPUT,
+                                 "model: contact needs the nodes on the mid-surface (section %zu "
+                                 "has its nodes on a face)", i);
+        FIN_CALL(contact_update(model, model->state));
+    }
+    return build_pattern(model);
 }
 
 void fin_model_apply_constraints(const fin_model *model, double *state, double lambda)
@@ -279,6 +346,22 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
     int64_t failed = -1, worst = -1;
     double worst_ratio = INFINITY;
     int status = FIN_OK;
+    if (m->contact) {
+        status = contact_update(m, state);
+        if (status == FIN_OK && tangent && fin_contact_pattern_changed(m->contact)) {
+            status = build_pattern(m);
+            m->contact_rebuilds++;
+        }
+        if (status != FIN_OK) {
+            if (info) {
+                info->failed_element = -1;
+                info->worst_element = -1;
+                info->min_jacobian_ratio = INFINITY;
+                info->force_scale = 0.0;
+            }
+            return status;
+        }
+    }
     if (R)
         memset(R, 0, m->n_eq * sizeof *R);
     if (tangent)
@@ -406,6 +489,12 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                 status = fin_sparse_add(m->K, (size_t)nb, eq, Kb);
             }
         }
+    }
+    if (status == FIN_OK && m->contact) {
+        double ec = 0.0;
+        status = fin_contact_add_to_system(m->contact, m->eq, R, tangent ? m->K : NULL, &ec);
+        m->contact_energy = ec;
+        total_energy += ec;
     }
     for (size_t h = 0; h < m->n_hooks && status == FIN_OK; h++)
         status = m->hooks[h].assemble(m->hooks[h].context, m, state, time, R, tangent);

@@ -9,13 +9,18 @@
  * lambda.  External loads at load factor lambda: follower pressure
  * lambda * pressure on the flagged elements, nodal forces lambda * force,
  * and tension-only springs (not scaled).  Residual R = f_int - f_ext
- * (free equations), tangent K = dR/dq.
+ * (free equations), tangent K = dR/dq.  Contact (model->contact, set with
+ * fin_model_set_contact) adds its penalty residual and tangent; its pair set
+ * is searched at every assembly and the tangent pattern rebuilt when an
+ * active pair is not in it (the linear solver sees the new pattern and
+ * redoes its symbolic analysis).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #ifndef FIN_MODEL_H
 #define FIN_MODEL_H
 
+#include "contact.h"
 #include "material.h"
 #include "mesh.h"
 #include "shell.h"
@@ -85,6 +90,10 @@ typedef struct fin_model {
     int hold_loads;        /* 1: pressure, forces and prescribed dofs stay at load factor 1
                               whatever the pseudo-time, which then only drives the hooks
                               (the enforcement step continues a closed valve) */
+    fin_contact *contact;  /* contact (contact.h), NULL when the case has none; owned */
+    double *contact_x;     /* 3n current positions handed to the contact search */
+    double contact_energy; /* N mm, at the last assembly */
+    long contact_rebuilds; /* tangent pattern rebuilds for a new contact pair set */
     /* counters */
     long assemblies;
     double seconds_assembly;
@@ -119,6 +128,19 @@ int fin_model_add_spring(fin_model *model, const fin_model_spring *spring);
 
 /** Add an assembly hook (at most FIN_MODEL_MAX_HOOKS). */
 int fin_model_add_hook(fin_model *model, fin_model_hook_fn assemble, void *context, int unsymmetric);
+
+/**
+ * Give the model contact (ownership of @p contact passes to the model, also
+ * on failure).  Call before fin_model_finalize.  The contact acts on the
+ * translations of all nodes (contact.h: mid-surface nodes, node_offset 0).
+ */
+int fin_model_set_contact(fin_model *model, fin_contact *contact);
+
+/**
+ * Accept the contact state of the last assembly (fin_contact_accept: the
+ * sides and faces of the pairs, tree rebuilt).  No-op without contact.
+ */
+int fin_model_accept_contact(fin_model *model);
 
 /** Number the free equations and build the tangent pattern; call after constraints. */
 int fin_model_finalize(fin_model *model);

@@ -28,13 +28,27 @@
  * element forces far above the load), or the residual stopped falling
  * (||R_{k+1}|| >= ||R_k|| / 2) at ||R_{k+1}|| <= 1e-4 max(||R_0||, 1e-3 R_ref)
  * with the energy norm 1000 x below its tolerance (the round-off floor of
- * stiff thin plates),
+ * stiff thin plates; with contact 1e-3 instead of 1e-4: the node-to-surface
+ * gap's gradient jumps where a closest point moves from one face to the
+ * next, which stalls Newton at about 1e-4 of the first residual),
  * or when ||R_0|| is exactly zero.  A step that fails (an evaluation or
  * factorization fails, NaN, more than max_iterations) is restarted from its
  * start with dt * cut; a step that took <= target_iterations lets the next
  * grow by `grow` up to max_step.  Below min_step the solve stops with
  * FIN_ERR_CONVERGENCE and a message naming step, time, iteration, reason
  * and the worst element (smallest det F, or the one that failed).
+ * Contact (model->contact): a converged iterate whose last search changed
+ * some pair's activity (activated + deactivated > 0) gets up to 2 more
+ * iterations before it is accepted (the penalty force is continuous in the
+ * gap, so a pair switching at g = 0 carries no force: a converged residual
+ * at the new set is an equilibrium); a step that reaches max_iterations with the
+ * set changing in each of its last 3 iterations is cut ("contact set
+ * chattering").  With contact_augmentations > 0, a converged state gets an
+ * augmented-Lagrangian pass (fin_contact_augment); when it changed the
+ * multipliers by more than contact_al_tolerance (relative) the iterations
+ * restart at the same load (with fresh reference norms), up to the given
+ * number of passes.  At acceptance fin_model_accept_contact records the
+ * contact sides.
  * The cut/grow logic follows FEBio's auto time stepper (Maas et al., J.
  * Biomech. Eng. 134, 2012); the criteria are FEBio's dtol/etol plus a
  * residual norm.
@@ -70,6 +84,8 @@ void fin_newton_settings_default(fin_newton_settings *s)
     s->extrapolate = -1;
     s->solver = FIN_SOLVER_AUTO;
     s->keep_iterations = 0;
+    s->contact_augmentations = 0;
+    s->contact_al_tolerance = 0.1;
 }
 
 void fin_newton_result_free(fin_newton_result *r)
@@ -183,9 +199,9 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             reason[0] = '\0';
             indefinite = 0; /* CHOLMOD is tried again at the start of every attempt */
             double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
-            int have_tangent = 0;
+            int have_tangent = 0, first = 1, passes = 0, changing = 0, unsettled = 0;
             fin_assembly_info info;
-            for (iteration = 1; iteration <= s->max_iterations; iteration++) {
+            for (iteration = 1; iteration <= first - 1 + s->max_iterations; iteration++) {
                 if (!have_tangent) {
                     int st = fin_model_assemble(m, q, t_new, R, 1, NULL, &info);
                     worst = info.failed_element >= 0 ? info.failed_element : info.worst_element;
@@ -195,7 +211,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                         break;
                     }
                 }
-                if (iteration == 1) {
+                if (iteration == first) {
                     R0 = norm2(ne, R);
                     R_ref = fmax(R_ref, R0);
                     if (!isfinite(R0)) {
@@ -206,6 +222,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                         converged = 1;
                         rnorm = enorm = dnorm = 0.0;
                         fin_model_accept(m);
+                        FIN_TRY(fin_model_accept_contact(m));
                         break;
                     }
                 }
@@ -243,7 +260,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                             du[i] *= s->max_increment / mx;
                 }
                 double s0 = dotn(ne, du, R);
-                if (iteration == 1) {
+                if (iteration == first) {
                     e0 = fabs(s0);
                     e_ref = fmax(e_ref, e0);
                 }
@@ -253,7 +270,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 have_tangent = 0;
                 for (;;) {
                     move(m, q, du, eta, trial);
-                    if (s->director_predictor && iteration == 1)
+                    if (s->director_predictor && iteration == first && first == 1)
                         FIN_TRY(fin_model_predict_directors(m, trial));
                     int want_tangent = evaluations == 0;
                     int st = fin_model_assemble(m, trial, t_new, Rt, want_tangent, NULL, &info);
@@ -338,8 +355,16 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     result->iterations[result->n_iterations_recorded++] =
                         (fin_iteration_record){step + 1, iteration, rnorm, eta};
                 }
-                fin_verbose("  step %d t %.6g iteration %d: |R| %.3e |du| %.3e energy %.3e eta %.3g",
-                            step + 1, t_new, iteration, rnorm, dnorm, enorm, eta);
+                if (m->contact) {
+                    fin_contact_stats cst;
+                    fin_contact_get_stats(m->contact, &cst);
+                    fin_verbose("  step %d t %.6g iteration %d: |R| %.3e |du| %.3e energy %.3e eta %.3g; "
+                                "contact: %zu active (+%zu -%zu), min gap %.3g mm",
+                                step + 1, t_new, iteration, rnorm, dnorm, enorm, eta, cst.active,
+                                cst.activated, cst.deactivated, cst.min_gap);
+                } else
+                    fin_verbose("  step %d t %.6g iteration %d: |R| %.3e |du| %.3e energy %.3e eta %.3g",
+                                step + 1, t_new, iteration, rnorm, dnorm, enorm, eta);
                 if (!isfinite(rnorm)) {
                     snprintf(reason, sizeof reason, "residual is not finite");
                     break;
@@ -352,21 +377,57 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                                                 1e-10 * info.force_scale);
                 /* round-off floor: the residual stopped falling while the update
                  * and the energy are already converged */
-                int floor_reached = iteration > 1 && rnorm >= 0.5 * r_previous &&
+                int floor_reached = iteration > first && rnorm >= 0.5 * r_previous &&
                                     enorm <= 1e-3 * s->energy_tolerance * fmax(e0, 1e-6 * e_ref) &&
-                                    rnorm <= 1e-4 * fmax(R0, 1e-3 * R_ref);
+                                    rnorm <= (m->contact ? 1e-3 : 1e-4) * fmax(R0, 1e-3 * R_ref);
                 r_previous = rnorm;
                 if (dnorm <= s->displacement_tolerance * fmax(total, 1e-3 * qnorm) &&
                     enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref) &&
                     (residual_ok || floor_reached)) {
+                    if (m->contact) {
+                        fin_contact_stats cst;
+                        fin_contact_get_stats(m->contact, &cst);
+                        if (cst.activated + cst.deactivated > 0 && unsettled < 2) {
+                            unsettled++;
+                            result->contact_unsettled++;
+                            changing++;
+                            continue; /* the set moved in this last update: iterate on */
+                        }
+                        if (passes < s->contact_augmentations) {
+                            double change = 0.0;
+                            fin_contact_augment(m->contact, &change);
+                            passes++;
+                            result->contact_augmentations++;
+                            fin_verbose("  step %d t %.6g: augmentation %d, multipliers changed by %.3g",
+                                        step + 1, t_new, passes, change);
+                            if (change > s->contact_al_tolerance) {
+                                first = iteration + 1; /* iterate again at this load */
+                                have_tangent = 0;
+                                r_previous = INFINITY;
+                                continue;
+                            }
+                        }
+                    }
                     converged = 1;
                     fin_model_accept(m);
+                    FIN_TRY(fin_model_accept_contact(m));
                     break;
                 }
+                if (m->contact) {
+                    fin_contact_stats cst;
+                    fin_contact_get_stats(m->contact, &cst);
+                    changing = cst.activated + cst.deactivated > 0 ? changing + 1 : 0;
+                }
             }
-            result->total_iterations += iteration > s->max_iterations ? s->max_iterations : iteration;
+            if (iteration > first - 1 + s->max_iterations)
+                iteration = first - 1 + s->max_iterations;
+            result->total_iterations += iteration;
             if (converged)
                 break;
+            if (!reason[0] && changing >= 3)
+                snprintf(reason, sizeof reason,
+                         "contact set chattering (pairs switching in each of the last %d iterations, "
+                         "|R| %.3g)", changing, rnorm);
             if (!reason[0])
                 snprintf(reason, sizeof reason, "no convergence in %d iterations (|R| %.3g)",
                          s->max_iterations, rnorm);
@@ -379,7 +440,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 snprintf(result->failure, sizeof result->failure,
                          "step %d, time %.6g (dt %.3g), iteration %d: %s; worst element %lld; "
                          "minimum step %.3g reached",
-                         step + 1, t_new, dt, iteration > s->max_iterations ? s->max_iterations : iteration,
+                         step + 1, t_new, dt, iteration,
                          reason, (long long)worst, s->min_step);
                 status = fin_error(FIN_ERR_CONVERGENCE, "no convergence: %s", result->failure);
                 goto cleanup;

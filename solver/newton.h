@@ -31,6 +31,8 @@ typedef struct fin_newton_settings {
                                       translations (fin_model_predict_directors) */
     enum fin_solver_kind solver;   /* AUTO: CHOLMOD when symmetric, else UMFPACK */
     int keep_iterations;           /* record every iteration's norms (tests) */
+    int contact_augmentations;     /* most augmented-Lagrangian passes per step (0: penalty only) */
+    double contact_al_tolerance;   /* -, an AL pass changing the multipliers by less ends them */
     const double *stops;           /* increasing pseudo times the steps must land on (NULL: none) */
     int n_stops;
     /* called after every converged step (may be NULL); a non-zero return stops the solve
@@ -69,6 +71,8 @@ typedef struct fin_newton_result {
     long assemblies;
     double seconds_total;
     double seconds_assembly;
+    long contact_augmentations;   /* augmented-Lagrangian passes done */
+    long contact_unsettled;       /* converged iterates not accepted because the contact set changed */
     fin_solver_stats solver; /* copy of the linear solver's counters at the end */
     char failure[512];       /* "" on success */
 } fin_newton_result;

@@ -69,6 +69,144 @@ int fin_setup_check_finite(const fin_mesh *mesh)
     return FIN_OK;
 }
 
+/* @p name relative to the folder of the case file (as is when absolute or
+ * without a case file). */
+static int relative_to_config(const fin_config *cfg, const char *name, char *path, size_t size)
+{
+    const char *cp = fin_config_path(cfg);
+    const char *slash = cp ? strrchr(cp, '/') : NULL;
+    int n;
+    if (name[0] == '/' || !slash)
+        n = snprintf(path, size, "%s", name);
+    else
+        n = snprintf(path, size, "%.*s/%s", (int)(slash - cp), cp, name);
+    if (n < 0 || (size_t)n >= size)
+        return fin_error(FIN_ERR_INPUT, "path too long: %s", name);
+    return FIN_OK;
+}
+
+/* Contact from [contact]: per-node thickness (the section's), penalty
+ * penalty_scale x E / h (fin_contact_auto_penalty, E the section material's
+ * small-strain Young's modulus). */
+static int setup_contact(const fin_config *cfg, fin_model *model, fin_setup_info *info)
+{
+    int status = FIN_OK;
+    double *h = NULL, *eps = NULL;
+    fin_contact *ct = NULL;
+    const char *settings_name = fin_config_path(cfg)[0] ? fin_config_path(cfg) : "settings";
+    for (size_t i = 0; i < model->n_sections; i++)
+        if (model->sections[i].shell.node_offset != 0.0)
+            return fin_error(FIN_ERR_INPUT,
+                             "%s: [contact] enabled = yes needs [material] shell_nodes = mid-surface "
+                             "(the contact acts on mid-surface nodes)", settings_name);
+    fin_contact_settings cs;
+    fin_contact_settings_default(&cs);
+    cs.search_radius = fin_config_real(cfg, "contact", "search_radius");
+    cs.exclude_rings = (int)fin_config_int(cfg, "contact", "exclude_rings");
+    cs.exclude_factor = fin_config_real(cfg, "contact", "exclude_factor");
+    /* the search costs ~1.5 ms per update on TC2 (660 nodes) serially and ~20 times more
+     * with the OpenMP default on a loaded 2-core machine: serial for small models */
+    cs.threads = model->threads > 0 ? model->threads : model->n_nodes < 5000 ? 1 : 0;
+    double scale = fin_config_real(cfg, "contact", "penalty_scale");
+    h = fin_calloc(model->n_nodes, sizeof *h);
+    eps = fin_calloc(model->n_nodes, sizeof *eps);
+    if (!h || !eps) {
+        status = fin_error(FIN_ERR_MEMORY, "contact: out of memory");
+        goto cleanup;
+    }
+    for (size_t e = 0; e < model->n_elements; e++) {
+        const fin_model_section *sec = &model->sections[model->element_section[e]];
+        double E = 0.0, nu = 0.0;
+        fin_material_small_strain(&sec->material, &E, &nu);
+        double t = sec->shell.thickness, p = fin_contact_auto_penalty(E, t, scale);
+        for (int a = 0; a < 4; a++) {
+            int64_t node = model->conn[4 * e + a];
+            if (t > h[node]) {
+                h[node] = t;
+                eps[node] = p;
+            }
+        }
+    }
+    double hmax = 0.0;
+    for (size_t a = 0; a < model->n_nodes; a++)
+        hmax = fmax(hmax, h[a]);
+    if (cs.search_radius <= 0.0)
+        cs.search_radius = 2.0 * hmax;
+    if (cs.exclude_factor > 0.0 && cs.search_radius >= cs.exclude_factor * hmax)
+        fin_warning("[contact] search_radius %g mm is not below exclude_factor x thickness = %g mm: "
+                    "a bent leaflet may touch its own neighbouring faces", cs.search_radius,
+                    cs.exclude_factor * hmax);
+    FIN_TRY(fin_contact_create(model->n_nodes, model->X, model->n_elements, model->conn, h, eps, &cs, &ct));
+    info->contact = 1;
+    info->contact_penalty = eps[0];
+    info->contact_search_radius = cs.search_radius;
+    status = fin_model_set_contact(model, ct);
+    ct = NULL;
+cleanup:
+    fin_contact_destroy(&ct);
+    fin_free(h);
+    fin_free(eps);
+    return status;
+}
+
+int fin_setup_contact_output(fin_mesh *out, fin_model *model, json_t **json)
+{
+    int status = FIN_OK;
+    int64_t *seg = NULL;
+    size_t n_seg = 0;
+    if (json)
+        *json = NULL;
+    if (!model->contact)
+        return FIN_OK;
+    fin_array *gap = NULL, *pressure = NULL;
+    double *x = fin_malloc(3 * model->n_nodes * sizeof *x);
+    if (!x)
+        return fin_error(FIN_ERR_MEMORY, "contact output: out of memory");
+    for (size_t a = 0; a < model->n_nodes; a++)
+        for (int k = 0; k < 3; k++)
+            x[3 * a + (size_t)k] = model->X[3 * a + (size_t)k] + model->state[6 * a + (size_t)k];
+    FIN_TRY(fin_contact_update(model->contact, x, NULL));
+    FIN_TRY(fin_mesh_add_point_array(out, "contact_gap", FIN_ARRAY_REAL, 1, &gap));
+    FIN_TRY(fin_mesh_add_point_array(out, "contact_pressure", FIN_ARRAY_REAL, 1, &pressure));
+    fin_contact_gap_field(model->contact, gap->reals, pressure->reals);
+    FIN_TRY(fin_loads_free_edge_segments(out, &seg, &n_seg));
+    double coaptation = 0.0, free_edge = 0.0, hmax = 0.0;
+    for (size_t i = 0; i < n_seg; i++) {
+        int64_t a = seg[2 * i], b = seg[2 * i + 1];
+        double l = 0.0;
+        for (int k = 0; k < 3; k++) {
+            double d = x[3 * a + k] - x[3 * b + k];
+            l += d * d;
+        }
+        l = sqrt(l);
+        free_edge += l;
+        if (pressure->reals[a] > 0.0 && pressure->reals[b] > 0.0)
+            coaptation += l;
+    }
+    for (size_t i = 0; i < model->n_sections; i++)
+        hmax = fmax(hmax, model->sections[i].shell.thickness);
+    if (json) {
+        fin_contact_stats st;
+        fin_contact_get_stats(model->contact, &st);
+        size_t in_contact = 0;
+        for (size_t a = 0; a < model->n_nodes; a++)
+            in_contact += pressure->reals[a] > 0.0;
+        *json = json_pack("{s:f,s:f,s:f,s:f,s:f,s:I,s:I,s:I,s:I,s:f,s:I,s:I,s:f,s:f}",
+                          "contact_area", st.contact_area, "coaptation_length", coaptation,
+                          "free_edge_length", free_edge, "min_gap", st.min_gap,
+                          "min_gap_over_thickness", hmax > 0.0 ? st.min_gap / hmax : 0.0,
+                          "active_pairs", (json_int_t)st.active, "candidate_pairs",
+                          (json_int_t)st.candidates, "nodes_in_contact", (json_int_t)in_contact,
+                          "pattern_rebuilds", (json_int_t)model->contact_rebuilds,
+                          "search_radius", st.search_radius, "updates", (json_int_t)st.updates,
+                          "assemblies", (json_int_t)st.assemblies, "time_search",
+                          st.seconds_search, "time_assembly", st.seconds_assembly);
+    }
+cleanup:
+    fin_free(x);
+    fin_free(seg);
+    return status;
+}
 
 int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mesh_path,
                     const char *annulus_path, fin_model **out, fin_setup_info *info)
@@ -128,10 +266,12 @@ int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mes
         goto cleanup;
     }
     if (fin_config_bool(cfg, "chordae", "enabled")) {
-        status = fin_error(FIN_ERR_INPUT,
-                           "%s: [chordae] enabled = yes: chordae springs are not implemented in the stages yet",
-                           settings_name);
-        goto cleanup;
+        char path[4096];
+        fin_spring_law law = {fin_config_real(cfg, "chordae", "force"),
+                              fin_config_real(cfg, "chordae", "stretch_slack"),
+                              fin_config_real(cfg, "chordae", "stretch_taut")};
+        FIN_TRY(relative_to_config(cfg, fin_config_string(cfg, "case", "chordae"), path, sizeof path));
+        FIN_TRY(fin_loads_chordae(model, mesh, path, &law, &info->chordae));
     }
     double sign = !strcmp(fin_config_string(cfg, "loads", "pressure_face"), "atrial") ? -1.0 : 1.0;
     model->pressure = sign * fin_config_real(cfg, "loads", "pressure");
@@ -140,6 +280,8 @@ int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mes
         FIN_TRY(fin_loads_cef(model, mesh, info->cef_force, info->cef_direction,
                               &info->cef_free_edge_length));
     model->threads = (int)fin_config_int(cfg, "solver", "threads");
+    if (fin_config_bool(cfg, "contact", "enabled"))
+        FIN_TRY(setup_contact(cfg, model, info));
     *out = model;
     model = NULL;
 cleanup:
@@ -167,6 +309,15 @@ void fin_setup_newton_settings(const fin_config *cfg, fin_newton_settings *s)
     s->min_step = fin_config_real(cfg, "solver", "static_min_step");
     s->max_step = fin_config_real(cfg, "solver", "static_max_step");
     s->max_increment = fin_config_real(cfg, "solver", "max_increment");
+    if (fin_config_bool(cfg, "contact", "enabled")) {
+        /* nodes must not tunnel through a leaflet in one update: cap it at h */
+        if (s->max_increment == 0.0)
+            s->max_increment = fin_config_real(cfg, "material", "thickness");
+        if (fin_config_bool(cfg, "contact", "augmented")) {
+            s->contact_augmentations = (int)fin_config_int(cfg, "contact", "max_augmentations");
+            s->contact_al_tolerance = fin_config_real(cfg, "contact", "al_tolerance");
+        }
+    }
     const char *ls = fin_config_string(cfg, "solver", "linear_solver");
     s->solver = !strcmp(ls, "cholmod")   ? FIN_SOLVER_CHOLMOD
                 : !strcmp(ls, "umfpack") ? FIN_SOLVER_UMFPACK
@@ -257,5 +408,18 @@ json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *
     json_object_set_new(totals, "linear_solver",
                         json_string(result->solver.last_method ? result->solver.last_method : ""));
     json_object_set_new(totals, "equations", json_integer((json_int_t)model->n_eq));
+    if (model->contact) {
+        fin_contact_stats st;
+        fin_contact_get_stats(model->contact, &st);
+        json_object_set_new(totals, "time_contact_search", json_real(st.seconds_search));
+        json_object_set_new(totals, "time_contact_assembly", json_real(st.seconds_assembly));
+        json_object_set_new(totals, "contact_share_of_solve",
+                            json_real(result->seconds_total > 0.0
+                                          ? (st.seconds_search + st.seconds_assembly) / result->seconds_total
+                                          : 0.0));
+        json_object_set_new(totals, "contact_augmentations", json_integer(result->contact_augmentations));
+        json_object_set_new(totals, "contact_unsettled", json_integer(result->contact_unsettled));
+        json_object_set_new(totals, "contact_pattern_rebuilds", json_integer(model->contact_rebuilds));
+    }
     return totals;
 }

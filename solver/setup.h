@@ -23,6 +23,10 @@ typedef struct fin_setup_info {
     double cef_force;          /* N (0: none) */
     double cef_direction[3];   /* unit, toward the ventricle */
     double cef_free_edge_length; /* mm */
+    size_t chordae;            /* chordae springs added */
+    int contact;               /* 1: contact built ([contact] enabled) */
+    double contact_penalty;    /* N/mm^3 (MPa/mm) per node: auto penalty x penalty_scale */
+    double contact_search_radius; /* mm */
 } fin_setup_info;
 
 /** The material of [material] (validated). */
@@ -37,6 +41,17 @@ int fin_setup_material(const fin_config *config, fin_material *material);
  */
 int fin_setup_model(const fin_config *config, const fin_mesh *mesh, const char *mesh_path,
                     const char *annulus_path, fin_model **out, fin_setup_info *info);
+
+/**
+ * Contact output of the model's current state (no-op without contact):
+ * point arrays "contact_gap" (mm) and "contact_pressure" (MPa) on @p out,
+ * and a JSON object (*@p json, may be NULL) with the contact area (mm^2),
+ * the coaptation length (mm: length of the free-edge segments whose both
+ * nodes are in contact), the minimum gap (mm and fraction of the
+ * thickness), pair counts, pattern rebuilds and the wall time in search and
+ * assembly.
+ */
+int fin_setup_contact_output(fin_mesh *out, fin_model *model, json_t **json);
 
 /** Newton settings from [solver]. */
 void fin_setup_newton_settings(const fin_config *config, fin_newton_settings *settings);

@@ -80,6 +80,47 @@ static void test_forward_disc_end_to_end(void)
     TEST_CHECK(json_is_array(hist) && json_array_size(hist) >= 1, "no convergence history");
     TEST_CHECK(json_integer_value(json_object_get(tot, "factorizations")) > 0, "no factorizations");
     TEST_CHECK(json_object_get(fw, "settings") != NULL, "settings not recorded");
+    /* issue 6: a case without contact builds and writes nothing of it */
+    TEST_CHECK(!json_object_get(fw, "contact") && !fin_mesh_point_array(result, "contact_gap") &&
+                   !json_object_get(tot, "time_contact_search"),
+               "contact output without [contact] enabled");
+    fin_mesh_destroy(&result);
+}
+
+/* [contact] enabled: refused for nodes on a face; on the mid-surface the open
+ * disc has no contact, and the outputs are there. */
+static void test_forward_contact_outputs(void)
+{
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], ini[512], out[512], log[8192];
+    TEST_OK(write_disc(dir, mesh_path, sizeof mesh_path));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out, sizeof out, "%s/forward.vtkhdf", dir);
+    write_text(ini, disc_case);
+    int rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s -q --set contact.enabled=yes",
+                      test_bin_dir(), mesh_path, ini, out);
+    TEST_CHECK(rc == 1 && strstr(log, "shell_nodes = mid-surface"),
+               "contact with nodes on a face: exit %d: %s", rc, log);
+    TEST_CHECK(!test_file_exists(out), "output written on failure");
+    rc = test_run(log, sizeof log,
+                  "%s/finesse-forward %s -c %s -o %s -q --set contact.enabled=yes "
+                  "--set material.shell_nodes=mid-surface",
+                  test_bin_dir(), mesh_path, ini, out);
+    TEST_CHECK(rc == 0, "finesse-forward exit %d: %s", rc, log);
+    fin_mesh *result = NULL;
+    TEST_OK(fin_mesh_read(out, &result));
+    fin_array *gap = fin_mesh_point_array(result, "contact_gap");
+    fin_array *pr = fin_mesh_point_array(result, "contact_pressure");
+    TEST_CHECK(gap && pr, "no contact arrays");
+    json_t *fw = json_object_get(result->metadata, "forward");
+    json_t *ct = json_object_get(fw, "contact"), *tot = json_object_get(fw, "totals");
+    TEST_CHECK(json_is_object(ct) && json_object_get(tot, "time_contact_search"), "no contact metadata");
+    TEST_CHECK(json_real_value(json_object_get(ct, "contact_area")) == 0.0 &&
+                   json_real_value(json_object_get(ct, "coaptation_length")) == 0.0,
+               "an inflated disc touches nothing");
+    for (size_t a = 0; a < result->n_points; a++)
+        TEST_CHECK(pr->reals[a] == 0.0 && gap->reals[a] > 0.0, "node %zu: gap %g pressure %g", a,
+                   gap->reals[a], pr->reals[a]);
     fin_mesh_destroy(&result);
 }
 
@@ -186,5 +227,5 @@ static void test_forward_prescribed_annulus(void)
     fin_mesh_destroy(&result);
 }
 
-TEST_MAIN(TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_usage_and_failures),
+TEST_MAIN(TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
           TEST(test_cef_distribution))
