@@ -14,3 +14,4 @@ verify: all
 # Per-case rules (runs/<case>/...), owned by the meshing and pipeline work.
 -include pipeline/cases.mk
 -include pipeline/case.mk
+-include pipeline/stability.mk

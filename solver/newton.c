@@ -152,7 +152,6 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             if (m->eq[i] < 0 && m->prescribed[i] != 0.0)
                 extrapolate = 1;
     }
-    int indefinite = 0;
     memset(result, 0, sizeof *result);
 
     start = fin_malloc(nd * sizeof *start);
@@ -197,7 +196,6 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             fin_model_apply_constraints(m, q, t_new);
             converged = 0;
             reason[0] = '\0';
-            indefinite = 0; /* CHOLMOD is tried again at the start of every attempt */
             double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
             int have_tangent = 0, first = 1, passes = 0, changing = 0, unsettled = 0;
             fin_assembly_info info;
@@ -229,20 +227,17 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 /* A follower pressure's stiffness is symmetric on the free dofs when
                  * the loaded surface's boundary is fixed (conservative load): then
                  * CHOLMOD applies.  AUTO checks the assembled matrix. */
-                int symmetric = !indefinite && (!unsym || (s->solver == FIN_SOLVER_AUTO &&
+                int symmetric = (!unsym || (s->solver == FIN_SOLVER_AUTO &&
                                                            fin_sparse_asymmetry(m->K) <= 1e-12));
                 if (fin_linear_solver_factor(solver, m->K, symmetric) != FIN_OK) {
                     snprintf(reason, sizeof reason, "factorization failed: %s", fin_last_error());
                     fin_clear_error();
                     break;
                 }
-                /* CHOLMOD found the tangent indefinite and fell back to UMFPACK: use
-                 * UMFPACK directly for the rest of this attempt (no wasted attempt). */
-                {
-                    const fin_solver_stats *st = fin_linear_solver_stats(solver);
-                    if (symmetric && st->last_method && !strcmp(st->last_method, "umfpack"))
-                        indefinite = 1;
-                }
+                /* When CHOLMOD finds the tangent indefinite, sparse.c falls back to
+                 * UMFPACK for that factorization only: the next iteration tries
+                 * CHOLMOD again (measured on the FEBio disc: 224 quads, factorization
+                 * 0.94 s instead of 3.27 s when UMFPACK stuck for the attempt). */
                 for (size_t i = 0; i < ne; i++)
                     Rt[i] = -R[i];
                 if (fin_linear_solver_solve(solver, Rt, du) != FIN_OK || !all_finite(ne, du)) {
@@ -442,7 +437,9 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                          "minimum step %.3g reached",
                          step + 1, t_new, dt, iteration,
                          reason, (long long)worst, s->min_step);
-                status = fin_error(FIN_ERR_CONVERGENCE, "no convergence: %s", result->failure);
+                status = fin_error(FIN_ERR_CONVERGENCE, "%s%sno convergence: %s",
+                                   s->failure_context ? s->failure_context : "",
+                                   s->failure_context ? ": " : "", result->failure);
                 goto cleanup;
             }
             dt *= s->cut;

@@ -31,6 +31,7 @@ typedef struct fin_newton_settings {
                                       translations (fin_model_predict_directors) */
     enum fin_solver_kind solver;   /* AUTO: CHOLMOD when symmetric, else UMFPACK */
     int keep_iterations;           /* record every iteration's norms (tests) */
+    const char *failure_context;   /* prefix of the failure message ("enforcement step"); NULL: none */
     int contact_augmentations;     /* most augmented-Lagrangian passes per step (0: penalty only) */
     double contact_al_tolerance;   /* -, an AL pass changing the multipliers by less ends them */
     const double *stops;           /* increasing pseudo times the steps must land on (NULL: none) */

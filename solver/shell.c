@@ -35,6 +35,9 @@
  * component is a sum of terms w (g_i.g_j - G_i.G_j)/2 with g_i linear in the
  * nodal vectors, so its gradient is w (c_is g_j + c_js g_i)/2 and its Hessian
  * w (c_is c_jt + c_js c_it)/2 I_3 (c: interpolation coefficients of slot s).
+ * Cost: the material part B^T (T^T D T) B is accumulated in its upper
+ * triangle only and mirrored (the law's tangent D is symmetric: hyperelastic),
+ * half the multiply-adds of the dominant loop.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -344,13 +347,14 @@ int fin_shell_quad_evaluate(const fin_shell_section *section, const double X[12]
                     s += Dh[p][r] * gp->B[r][i];
                 DB[p][i] = s;
             }
+        /* upper triangle only (B^T Dh B is symmetric); mirrored below */
         for (int i = 0; i < N_DOF; i++) {
             double *Ki = K + N_DOF * i;
             for (int r = 0; r < 6; r++) {
                 double b = gp->B[r][i];
                 if (b == 0.0)
                     continue;
-                for (int j = 0; j < N_DOF; j++)
+                for (int j = i; j < N_DOF; j++)
                     Ki[j] += b * DB[r][j];
             }
             kqa[i] += DB[2][i] * gp->m;
@@ -376,6 +380,9 @@ int fin_shell_quad_evaluate(const fin_shell_section *section, const double X[12]
     if (K) {
         if (!(kaa > 0.0))
             return FIN_ERR_NUMERIC;
+        for (int i = 0; i < N_DOF; i++)
+            for (int j = 0; j < i; j++)
+                K[N_DOF * i + j] = K[N_DOF * j + i];
         for (int s = 0; s < N_SLOT; s++)
             for (int u = 0; u < N_SLOT; u++)
                 for (int m = 0; m < 3; m++)

@@ -22,8 +22,11 @@
  *   - UMFPACK (umfpack_dl_symbolic once per pattern, umfpack_dl_numeric each
  *     time).  Ordering: AMD (UMFPACK's default) below METIS_MIN_EQUATIONS =
  *     50000, METIS above (Debian's UMFPACK is built with CHOLMOD and METIS,
- *     so UMFPACK_ORDERING_METIS is available; CHOLMOD likewise tries METIS
- *     beside AMD above that size).  A zero pivot (UMFPACK's
+ *     so UMFPACK_ORDERING_METIS is available).  CHOLMOD orders with AMD below
+ *     NESDIS_MIN_EQUATIONS = 20000 and tries AMD and nested dissection
+ *     (CHOLMOD_NESDIS) above, keeping the smaller factor; its supernodes are
+ *     relaxed (nrelax 16/48/128 instead of 4/16/48: ~15 % more entries in L,
+ *     ~20 % less factorization time, BLAS-3 on wider blocks).  A zero pivot (UMFPACK's
  *     "singular matrix" warning) or a pivot ratio (Info[UMFPACK_RCOND]) below
  *     RCOND_MIN = 1e-15 gives FIN_ERR_NUMERIC naming the equation of the
  *     smallest pivot.  (Singularity in floating point is a judgement: a
@@ -38,7 +41,11 @@
  * Non-finite matrix entries or solutions fail with FIN_ERR_NUMERIC.
  * OpenBLAS is set to one thread (openblas_set_num_threads(1)) when a solver
  * is created: the element loops are OpenMP-parallel and BLAS threads on top
- * of them oversubscribe the cores.
+ * of them oversubscribe the cores.  (Two BLAS threads for the factorization
+ * alone were tried, on the 8064-quad disc's 2.7e9-flop factorizations, on the
+ * shared 2-core machine: the factorization took 27 % longer in wall time and
+ * the system time doubled, the spinning BLAS thread competing with the other
+ * processes; pipeline/bench.d/sparse prints the 1- and 2-thread figures.)
  * CHOLMOD and UMFPACK allocate through SuiteSparse's own malloc, not through
  * fin_malloc (the allocation-failure tests cover our own memory only).
  *
@@ -66,11 +73,18 @@
  * partial pivoting then decides between "ill-conditioned" and "singular"
  * (an exactly singular PSD matrix can leave CHOLMOD a pivot ratio ~1e-15). */
 #define CHOLMOD_RCOND_FALLBACK 1e-13
-/** From this many equations on, UMFPACK orders with METIS instead of AMD and
- * CHOLMOD tries AMD and METIS and keeps the better (pipeline/bench.d/sparse:
+/** From this many equations on, UMFPACK orders with METIS instead of AMD
+ * (pipeline/bench.d/sparse:
  * on 9360 shell-pattern equations METIS costs ~15 % more, on 59400 it saves
  * 10 % of the factorization flops for ~0.1 s more analysis, once per pattern). */
 #define METIS_MIN_EQUATIONS 50000
+/** From this many equations on, CHOLMOD tries AMD and nested dissection
+ * (CHOLMOD_NESDIS: METIS node separators with constrained minimum degree) and
+ * keeps the one with the smaller factor (tests/solver/bench_sparse.c, 48600
+ * shell-pattern equations: NESDIS 2.66e9 flops, 0.20 s CPU against AMD's
+ * 3.1e9 and 0.29 s, METIS 2.81e9; at 12420 equations the three are within
+ * 5 % in CPU time, so AMD's cheaper analysis is kept below). */
+#define NESDIS_MIN_EQUATIONS 20000
 
 _Static_assert(sizeof(SuiteSparse_long) == sizeof(int64_t), "SuiteSparse_long must be 64-bit");
 
@@ -393,6 +407,10 @@ int fin_linear_solver_create(enum fin_solver_kind kind, fin_linear_solver **out)
     s->cc_started = 1;
     s->cc.print = 0;
     s->cc.supernodal = CHOLMOD_SUPERNODAL;
+    /* relaxed amalgamation: larger supernodes, more BLAS-3 work per entry */
+    const size_t nrelax[3] = {16, 48, 128};
+    for (int k = 0; k < 3; k++)
+        s->cc.nrelax[k] = nrelax[k];
     s->cc.quick_return_if_not_posdef = 1;
     umfpack_dl_defaults(s->control);
     s->control[UMFPACK_PRL] = 0;
@@ -505,10 +523,10 @@ static int factor_cholmod(fin_linear_solver *s, const fin_sparse *A, int *fallba
     *fallback = 0;
     if (!s->L) {
         double t0 = now_seconds();
-        if (A->n >= METIS_MIN_EQUATIONS) {
+        if (A->n >= NESDIS_MIN_EQUATIONS) {
             s->cc.nmethods = 2;
             s->cc.method[0].ordering = CHOLMOD_AMD;
-            s->cc.method[1].ordering = CHOLMOD_METIS;
+            s->cc.method[1].ordering = CHOLMOD_NESDIS;
         } else {
             s->cc.nmethods = 0; /* CHOLMOD's default: AMD, METIS only if AMD fills badly */
         }
@@ -520,6 +538,10 @@ static int factor_cholmod(fin_linear_solver *s, const fin_sparse *A, int *fallba
                              "CHOLMOD analysis failed (status %d, %zu equations)", s->cc.status,
                              A->n);
         s->stats.symbolic_analyses++;
+        fin_verbose("CHOLMOD analysis: %zu equations, %lld entries, L %.0f entries, %.3g flops, "
+                    "ordering %d, %.3f s",
+                    A->n, (long long)A->colptr[A->n], s->cc.lnz, s->cc.fl,
+                    s->cc.method[s->cc.selected].ordering, now_seconds() - t0);
     }
     double t0 = now_seconds();
     int ok = cholmod_l_factorize(&view, s->L, &s->cc);

@@ -8,8 +8,10 @@
  * that plus a small skew part (unsymmetric: follower pressure).  Timed:
  * pattern creation, serial and OpenMP-atomic assembly, and for CHOLMOD
  * (symmetric) and UMFPACK (unsymmetric, and the SPD one) the symbolic
- * analysis, the numeric factorization and one solve; then UMFPACK's AMD
- * against METIS ordering called directly.  Each figure is the median of
+ * analysis, the numeric factorization and one solve; then CHOLMOD's AMD,
+ * METIS and NESDIS orderings, CHOLMOD with 1 and 2 BLAS threads and with
+ * relaxed supernodes (nrelax), and UMFPACK's AMD against METIS ordering,
+ * called directly.  Each figure is the median of
  * REPEATS runs.  Usage: bench_sparse [nodes_per_side] (default 100: 60000 dofs).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
@@ -28,6 +30,8 @@
 #include <time.h>
 
 #define REPEATS 5
+
+void openblas_set_num_threads(int threads);
 #define DOFS 6
 #define BLOCK (4 * DOFS)
 
@@ -232,6 +236,44 @@ int main(int argc, char **argv)
                    "flops %.3g (%.2f GFlop/s)\n", o < 3 ? mnames[o] : "default",
                    median(ts, REPEATS), median(tf, REPEATS), lnz, fl,
                    1e-9 * fl / median(tf, REPEATS));
+        }
+        /* BLAS threads (wall time: the second thread's CPU time is not this
+         * thread's) and supernodal relaxation (nrelax/zrelax: larger
+         * supernodes, more flops, faster BLAS), AMD ordering. */
+        const struct { int threads; size_t nrelax[3]; double zrelax[3]; } variants[] = {
+            {1, {4, 16, 48}, {0.8, 0.1, 0.05}}, /* CHOLMOD's defaults */
+            {2, {4, 16, 48}, {0.8, 0.1, 0.05}},
+            {1, {8, 32, 64}, {0.8, 0.1, 0.05}},
+            {1, {16, 48, 128}, {0.8, 0.1, 0.05}},
+            {1, {16, 48, 128}, {0.8, 0.2, 0.1}},
+            {2, {16, 48, 128}, {0.8, 0.2, 0.1}},
+            {1, {24, 64, 192}, {0.8, 0.2, 0.1}},
+            {1, {32, 96, 256}, {0.9, 0.3, 0.15}},
+        };
+        for (size_t v = 0; v < sizeof variants / sizeof variants[0]; v++) {
+            double tw[REPEATS], tc[REPEATS], lnz = 0.0;
+            for (int k = 0; k < 3; k++) {
+                cc.nrelax[k] = variants[v].nrelax[k];
+                cc.zrelax[k] = variants[v].zrelax[k];
+            }
+            cc.nmethods = 1;
+            cc.method[0].ordering = CHOLMOD_AMD;
+            cholmod_factor *L = cholmod_l_analyze(&view, &cc);
+            lnz = (double)L->xsize;
+            openblas_set_num_threads(variants[v].threads);
+            cholmod_l_factorize(&view, L, &cc);
+            for (int r = 0; r < REPEATS; r++) {
+                double t0 = now(), c0 = cpu_now();
+                cholmod_l_factorize(&view, L, &cc);
+                tw[r] = now() - t0;
+                tc[r] = cpu_now() - c0;
+            }
+            openblas_set_num_threads(1);
+            cholmod_l_free_factor(&L, &cc);
+            printf("  CHOLMOD AMD %d BLAS thread(s), nrelax %zu/%zu/%zu: refactor wall %.4f s, "
+                   "thread CPU %.4f s, nnz(L) %.4g\n", variants[v].threads, variants[v].nrelax[0],
+                   variants[v].nrelax[1], variants[v].nrelax[2], median(tw, REPEATS),
+                   median(tc, REPEATS), lnz);
         }
         cholmod_l_finish(&cc);
     }
