@@ -186,7 +186,6 @@ const fin_config_key fin_config_schema[] = {
     REAL("enforce", "penalty", STIFFNESS, "0 kPa/mm", NONNEGATIVE, "Penalty eps of the enforcement traction t = eps g; 0: automatic value times penalty_scale."),
     REAL("enforce", "penalty_scale", NONE, "1", POSITIVE, "Factor on the automatic penalty (about E/h per facet)."),
     BOOL("enforce", "ramp", "yes", "Ramp the penalty in from zero over the enforcement step."),
-    REAL("enforce", "duration", TIME, "50 ms", POSITIVE, "(Pseudo-)time of the enforcement step."),
     REAL("enforce", "search_radius", LENGTH, "5 mm", POSITIVE, "Largest gap along the FE normal at which the target is sought."),
     BOOL("enforce", "tension", "yes", "Attractive and repulsive traction (the paper's tension flag); off: repulsive only."),
     BOOL("enforce", "augmented", "yes", "Augmented-Lagrangian passes after the penalty solution."),

@@ -19,7 +19,8 @@
  * the multipliers there), or max_augmentations passes were made.  A pass
  * that made the RMS gap larger is undone.  A pass that fails to converge is
  * retried from the last converged state with the multiplier update halved
- * (damped), up to 4 times; then the run stops at the last converged pass
+ * (damped), up to 2 times, each pass with a minimum step of 0.05 so that a
+ * hopeless pass fails fast; then the run stops at the last converged pass
  * with a warning (the result is still the last converged state).
  *
  * Output: the reference mesh with "displacement" (from the reference,
@@ -49,7 +50,7 @@
 
 #define PROGRAM "finesse-enforce"
 #define MAX_SETS 64
-#define MAX_DAMPING 4
+#define MAX_DAMPING 2
 
 typedef struct enforce_ctrl {
     const char *forward_path;
@@ -181,14 +182,8 @@ static int run(const enforce_ctrl *c)
     double al_tolerance = fin_config_real(cfg, "enforce", "al_tolerance");
     int max_augmentations = (int)fin_config_int(cfg, "enforce", "max_augmentations");
 
-    /* penalty solve, the penalty ramped in over the pseudo-time */
-    double t_pass = omp_get_wtime();
-    status = fin_newton_solve(model, &s, &result);
-    if (status != FIN_OK) {
-        fin_error(status, "%s: the penalty enforcement step did not converge: %s", c->forward_path,
-                  result.failure[0] ? result.failure : fin_last_error());
-        goto cleanup;
-    }
+    /* before any solve: does the target lie within reach at all? (a query-only assembly) */
+    FIN_TRY(fin_model_assemble(model, model->state, 1.0, NULL, 0, NULL, NULL));
     if (enforcement->hits == 0) {
         status = fin_error(FIN_ERR_INPUT,
                            "%s: no FE point found the target %s within the search radius %g mm: "
@@ -196,6 +191,15 @@ static int run(const enforce_ctrl *c)
                            c->forward_path, c->target_path, es.search_radius);
         goto cleanup;
     }
+
+    /* penalty solve, the penalty ramped in over the pseudo-time */
+    double t_pass = omp_get_wtime();
+    char context[1200];
+    snprintf(context, sizeof context, "%s: the penalty enforcement step", c->forward_path);
+    s.failure_context = context; /* Newton's one message then says where */
+    status = fin_newton_solve(model, &s, &result);
+    if (status != FIN_OK)
+        goto cleanup;
     json_array_append_new(passes, pass_json(0, enforcement, &result, 0.0, omp_get_wtime() - t_pass,
                                             "converged"));
     long total_iterations = result.total_iterations, total_steps = (long)result.n_steps;
@@ -217,6 +221,9 @@ static int run(const enforce_ctrl *c)
     fin_newton_settings sa = s;
     sa.initial_step = 1.0; /* nothing ramps: one step, cut if it fails */
     sa.max_step = 1.0;
+    /* an augmentation that needs tiny steps is not worth it: fail fast, damp, or stop
+     * (the stability study saw 17 halvings x 25 iterations per failed pass) */
+    sa.min_step = fmax(s.min_step, 0.05);
     for (int pass = 1; augmented && pass <= max_augmentations; pass++) {
         memcpy(saved_state, model->state, 6 * model->n_nodes * sizeof *saved_state);
         memcpy(saved_alpha, model->alpha, model->n_elements * sizeof *saved_alpha);

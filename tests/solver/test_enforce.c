@@ -1,0 +1,475 @@
+/* test_enforce.c: the finesse-enforce stage end to end on a flat plate.
+ *
+ * Fixture: a square plate [0,10]^2 mm (10 x 10 quads, normal +z, edges tagged
+ * "annulus", so pinned), thickness 0.5 mm, neo-Hookean E = 1 MPa, nu = 0.3, no
+ * pressure, and a "forward result" that is the mesh itself with zero
+ * displacement.  The target is a plane z = d = 0.05 mm parallel to the plate.
+ *
+ * Penalty against stiffness (check a): with the target covering the central
+ * patch P = [3,7]^2 only, the patch is pulled toward the plane by the total
+ * force F = eps * integral_P g dA, which the plate around it resists with a
+ * finite stiffness k (F = k w, w the lift of the patch, g = d - w).  Hence
+ *     mean gap over P = k d / (k + eps A_P)  ->  k d / (eps A_P),
+ * i.e. the remaining gap is proportional to 1/eps once eps A_P >> k; the
+ * ratio of the mean gaps at two large penalties is the inverse ratio of the
+ * penalties.  (Over the whole plate the gap in the middle would instead decay
+ * exponentially with the plate-on-foundation length (D/eps)^(1/4), which is
+ * not the balance meant here.)  The AL passes add lambda <- lambda + eps g,
+ * so each pass shrinks the gap of a mode of stiffness k_m by k_m/(k_m + eps A):
+ * fast for the patch as a whole, slowly for mesh-scale bending modes on the
+ * patch (measured: multiplier change falling by about 0.78 per pass); after
+ * the passes the mean gap must be far below the penalty's (a tenth).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "log.h"
+#include "mesh.h"
+#include "surface_io.h"
+#include "test.h"
+
+#include "mesh_gen.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PLATE_L 10.0
+#define PLATE_N 10
+#define TARGET_D 0.05
+
+static void write_text(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "w");
+    if (f) {
+        fputs(text, f);
+        fclose(f);
+    }
+}
+
+static const char *plate_case =
+    "[material]\n"
+    "model = neo-hookean\n"
+    "youngs_modulus = 1 MPa\n"
+    "poisson_ratio = 0.3\n"
+    "thickness = 0.5 mm\n"
+    "[loads]\n"
+    "pressure = 0 kPa\n"
+    "[solver]\n"
+    "analysis = static\n"
+    "threads = 1\n"
+    "[enforce]\n"
+    "omit_regions =\n";
+
+/* The plate mesh; with @p commissure, cell array "commissure" = 1 on the
+ * cells of the column x in [0, 3] (i < 3). */
+static int plate_mesh(int commissure, fin_mesh **out)
+{
+    fin_mesh *mesh = NULL;
+    int status = test_mesh_strip(PLATE_L, PLATE_L, PLATE_N, PLATE_N, &mesh);
+    if (status)
+        return status;
+    fin_array *an = NULL;
+    status = fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an);
+    for (size_t a = 0; !status && a < mesh->n_points; a++) {
+        double x = mesh->points[3 * a], y = mesh->points[3 * a + 1];
+        an->ints[a] = x < 1e-9 || y < 1e-9 || x > PLATE_L - 1e-9 || y > PLATE_L - 1e-9;
+    }
+    if (!status && commissure) {
+        fin_array *c = NULL;
+        status = fin_mesh_add_cell_array(mesh, "commissure", FIN_ARRAY_INT, 1, &c);
+        for (size_t e = 0; !status && e < mesh->n_cells; e++)
+            c->ints[e] = (int)(e / PLATE_N) < 3; /* cell index i * ny + j (mesh_gen.h) */
+    }
+    if (status)
+        fin_mesh_destroy(&mesh);
+    *out = mesh;
+    return status;
+}
+
+/* The plate as a forward result (zero displacement) in dir/forward.vtkhdf. */
+static int write_forward(const char *dir, int commissure, int with_displacement, char *path, size_t size)
+{
+    fin_mesh *mesh = NULL;
+    int status = plate_mesh(commissure, &mesh);
+    if (status)
+        return status;
+    if (with_displacement) {
+        fin_array *u = NULL;
+        status = fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u);
+        if (!status)
+            memset(u->reals, 0, 3 * mesh->n_points * sizeof *u->reals);
+    }
+    snprintf(path, size, "%s/forward%s.vtkhdf", dir, with_displacement ? "" : "-nodisp");
+    if (!status)
+        status = fin_mesh_write(mesh, path, FIN_SPACE_LPS);
+    fin_mesh_destroy(&mesh);
+    return status;
+}
+
+/* Target: the square [x0,x1] x [x0,x1] at height z, n x n quads split into
+ * triangles; @p flip reverses every triangle.  Written to @p path. */
+static int write_target(const char *path, double x0, double x1, double z, int n, int flip)
+{
+    fin_mesh *mesh = NULL;
+    int status = fin_mesh_create(&mesh);
+    if (status)
+        return status;
+    size_t np = (size_t)(n + 1) * (size_t)(n + 1);
+    double *xyz = calloc(3 * np, sizeof *xyz);
+    for (int j = 0; j <= n; j++)
+        for (int i = 0; i <= n; i++) {
+            size_t p = (size_t)j * (size_t)(n + 1) + (size_t)i;
+            xyz[3 * p] = x0 + (x1 - x0) * i / n;
+            xyz[3 * p + 1] = x0 + (x1 - x0) * j / n;
+            xyz[3 * p + 2] = z;
+        }
+    status = fin_mesh_set_points(mesh, np, xyz);
+    free(xyz);
+    for (int j = 0; j < n && !status; j++)
+        for (int i = 0; i < n && !status; i++) {
+            int64_t a = (int64_t)j * (n + 1) + i;
+            int64_t t1[3] = {a, a + 1, a + n + 2}, t2[3] = {a, a + n + 2, a + n + 1};
+            if (flip) {
+                int64_t s = t1[1];
+                t1[1] = t1[2];
+                t1[2] = s;
+                s = t2[1];
+                t2[1] = t2[2];
+                t2[2] = s;
+            }
+            status = fin_mesh_add_cell(mesh, FIN_CELL_TRIANGLE, 3, t1);
+            if (!status)
+                status = fin_mesh_add_cell(mesh, FIN_CELL_TRIANGLE, 3, t2);
+        }
+    if (!status)
+        status = fin_mesh_write(mesh, path, FIN_SPACE_LPS);
+    fin_mesh_destroy(&mesh);
+    return status;
+}
+
+/* Run finesse-enforce; returns its exit status, the log in @p log. */
+static int run_enforce(char *log, size_t size, const char *forward, const char *target, const char *ini,
+                       const char *out, const char *sets)
+{
+    return test_run(log, size, "%s/finesse-enforce %s %s -c %s -o %s -q %s", test_bin_dir(), forward,
+                    target, ini, out, sets ? sets : "");
+}
+
+/* Mean gap over the patch [lo,hi]^2 (mesh lines lie on its rim):
+ * (1/A_P) integral_P g dA.  Each Gauss point of a face belongs to one node in
+ * the node field (enforcement.h), so sum_nodes g_node W_node, with W_node the
+ * area of the node's covered Gauss points (a quarter face each: flat, uniform,
+ * nearly undeformed mesh, area change O(w'^2) ~ 1e-4), is the integral. */
+static double mean_gap(const fin_mesh *m, double lo, double hi)
+{
+    const fin_array *g = fin_mesh_point_array(m, "enforce_gap");
+    const double h = PLATE_L / PLATE_N;
+    double sum = 0.0, area = 0.0;
+    if (!g)
+        return -1.0;
+    for (size_t a = 0; a < m->n_points; a++) {
+        double x = m->points[3 * a], y = m->points[3 * a + 1];
+        int covered = 0;
+        for (int sx = -1; sx <= 1; sx += 2)
+            for (int sy = -1; sy <= 1; sy += 2) {
+                double cx = x + 0.5 * sx * h, cy = y + 0.5 * sy * h;
+                covered += cx > lo && cx < hi && cy > lo && cy < hi;
+            }
+        sum += g->reals[a] * covered * 0.25 * h * h;
+        area += covered * 0.25 * h * h;
+    }
+    return area > 0.0 ? sum / area : -1.0;
+}
+
+/* The plate's centre node (5, 5). */
+static size_t centre_node(void)
+{
+    return (size_t)(PLATE_N / 2) * (PLATE_N + 1) + PLATE_N / 2;
+}
+
+static int read_result(const char *path, fin_mesh **m)
+{
+    return fin_mesh_read(path, m);
+}
+
+/* (a) penalty against stiffness, and AL. */
+static void test_enforce_penalty_balance(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], ini[512], out[512], log[8192], sets[256];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    snprintf(target, sizeof target, "%s/patch.stl", dir);
+    TEST_OK(write_target(target, 3.0, 7.0, TARGET_D, 4, 0));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    const double scales[3] = {1e-1, 1.0, 10.0};
+    double gaps[3];
+    for (int k = 0; k < 3; k++) {
+        snprintf(out, sizeof out, "%s/penalty%d.vtkhdf", dir, k);
+        snprintf(sets, sizeof sets, "--set enforce.augmented=no --set enforce.penalty_scale=%g", scales[k]);
+        int rc = run_enforce(log, sizeof log, forward, target, ini, out, sets);
+        TEST_CHECK(rc == 0, "penalty scale %g: exit %d: %s", scales[k], rc, log);
+        fin_mesh *m = NULL;
+        TEST_OK(read_result(out, &m));
+        gaps[k] = mean_gap(m, 3.0, 7.0);
+        if (getenv("TEST_ENFORCE_PROBE"))
+            fprintf(stderr, "scale %g: mean gap %.6g, centre gap %.6g\n", scales[k], gaps[k],
+                    fin_mesh_point_array(m, "enforce_gap")->reals[centre_node()]);
+        fin_mesh_destroy(&m);
+    }
+    TEST_CHECK(gaps[0] > 0.0 && gaps[0] < TARGET_D, "gap %g outside (0, d)", gaps[0]);
+    TEST_CHECK(gaps[1] < gaps[0] && gaps[2] < gaps[1], "gap not falling with the penalty: %g %g %g",
+               gaps[0], gaps[1], gaps[2]);
+    /* gap ~ k d / (k + eps A): between the two largest penalties the gap ratio
+     * approaches the penalty ratio 10 */
+    TEST_CLOSE(gaps[1] / gaps[2], 10.0, 0.0, 0.15,
+               "penalty regime eps A >> k: mean gap proportional to 1/eps (15 %: k/(eps A) and the patch rim)");
+    (void)scales;
+    /* AL at the middle penalty: lower than the pure penalty gap */
+    snprintf(out, sizeof out, "%s/al.vtkhdf", dir);
+    snprintf(sets, sizeof sets,
+             "--set enforce.augmented=yes --set enforce.penalty_scale=%g --set enforce.al_tolerance=1e-3 "
+             "--set enforce.max_augmentations=8",
+             scales[1]);
+    int rc = run_enforce(log, sizeof log, forward, target, ini, out, sets);
+    TEST_CHECK(rc == 0, "AL: exit %d: %s", rc, log);
+    fin_mesh *m = NULL;
+    TEST_OK(read_result(out, &m));
+    double al = mean_gap(m, 3.0, 7.0);
+    json_t *meta = json_object_get(m->metadata, "enforce");
+    json_t *hist = json_object_get(meta, "augmentation_history");
+    if (getenv("TEST_ENFORCE_PROBE")) {
+        char *s = json_dumps(hist, JSON_COMPACT);
+        fprintf(stderr, "AL mean gap %.6g (penalty %.6g); stop %s\n%s\n", al, gaps[1],
+                json_string_value(json_object_get(meta, "al_stop")), s);
+        free(s);
+    }
+    TEST_CHECK(json_array_size(hist) >= 2, "no augmentation pass recorded");
+    TEST_CHECK(fabs(al) < 0.1 * gaps[1],
+               "AL gap %g not below a tenth of the penalty gap %g (each pass shrinks it by k/(k+eps A))", al,
+               gaps[1]);
+    fin_mesh_destroy(&m);
+}
+
+
+/* Node field by name, as a read-only pointer (NULL when absent). */
+static const fin_array *point_array(const fin_mesh *m, const char *name)
+{
+    return fin_mesh_point_array(m, name);
+}
+
+/* (b) flipped target normals: the gap is along the FE normal to the target
+ * plane, whose orientation drops out (enforce_gap.h), so the same result to
+ * round-off; (g) the output arrays and metadata. */
+static void test_enforce_flipped_and_output(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], up[512], down[512], ini[512], out_up[512], out_down[512], log[8192];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    snprintf(up, sizeof up, "%s/plane.vtk", dir);
+    snprintf(down, sizeof down, "%s/plane-flipped.stl", dir);
+    TEST_OK(write_target(up, -2.0, 12.0, TARGET_D, 7, 0));
+    TEST_OK(write_target(down, -2.0, 12.0, TARGET_D, 7, 1));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    snprintf(out_up, sizeof out_up, "%s/up.vtkhdf", dir);
+    snprintf(out_down, sizeof out_down, "%s/down.vtkhdf", dir);
+    const char *sets = "--set enforce.max_augmentations=3";
+    int rc = run_enforce(log, sizeof log, forward, up, ini, out_up, sets);
+    TEST_CHECK(rc == 0, "target as .vtk: exit %d: %s", rc, log);
+    rc = run_enforce(log, sizeof log, forward, down, ini, out_down, sets);
+    TEST_CHECK(rc == 0, "flipped target as .stl: exit %d: %s", rc, log);
+    fin_mesh *a = NULL, *b = NULL;
+    TEST_OK(read_result(out_up, &a));
+    TEST_OK(read_result(out_down, &b));
+    const char *names[] = {"displacement", "enforce_gap", "enforce_traction", "E1", "E2"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        const fin_array *x = point_array(a, names[k]), *y = point_array(b, names[k]);
+        TEST_CHECK(x && y && x->type == FIN_ARRAY_REAL, "point array %s missing", names[k]);
+        double scale = 0.0, diff = 0.0;
+        for (size_t i = 0; i < x->tuples * (size_t)x->components; i++) {
+            TEST_CHECK(isfinite(x->reals[i]), "%s[%zu] not finite", names[k], i);
+            scale = fmax(scale, fabs(x->reals[i]));
+            diff = fmax(diff, fabs(x->reals[i] - y->reals[i]));
+        }
+        /* the same equations: only the vertex order (the plane point p0, the sign
+         * of N, which cancels in (p0 - x).N / (n.N)) changes, i.e. round-off in
+         * the residual, which the Newton iterations (residual_tolerance 1e-6)
+         * carry into the result well below 1e-6 relative */
+        TEST_CHECK(diff <= 1e-6 * fmax(scale, 1e-3), "flipped target: %s differs by %g (scale %g)", names[k],
+                   diff, scale);
+    }
+    TEST_CHECK(fin_mesh_cell_array(a, "E1") && fin_mesh_cell_array(a, "E2"), "cell E1/E2 missing");
+    const fin_array *om = point_array(a, "enforce_omitted");
+    TEST_CHECK(om && om->type == FIN_ARRAY_INT, "enforce_omitted missing");
+    for (size_t i = 0; i < om->tuples; i++)
+        TEST_CHECK(om->ints[i] == 0, "node %zu omitted without omit_regions", i);
+    /* the whole plate is pulled up toward d; the pinned rim holds its edge at 0,
+     * and like a plate on an elastic foundation the lift decays with an
+     * oscillation from the rim, so the centre may overshoot d slightly */
+    const fin_array *u = point_array(a, "displacement");
+    double wc = u->reals[3 * centre_node() + 2];
+    if (getenv("TEST_ENFORCE_PROBE"))
+        fprintf(stderr, "whole plate: centre lift %.6g\n", wc);
+    TEST_CHECK(fabs(wc - TARGET_D) < 0.6 * TARGET_D, "centre lift %g not near d", wc);
+    json_t *meta = json_object_get(a->metadata, "enforce");
+    TEST_CHECK(meta != NULL, "no enforce metadata");
+    const char *keys[] = {"penalty", "penalty_automatic", "augmentation_history", "totals", "settings",
+                          "points_without_hit", "gap_median_abs", "gap_max_abs", "al_stop"};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++)
+        TEST_CHECK(json_object_get(meta, keys[k]) != NULL, "metadata enforce.%s missing", keys[k]);
+    /* automatic penalty E/h = 1 MPa / 0.5 mm, scale 1 */
+    TEST_CLOSE(json_real_value(json_object_get(meta, "penalty_automatic")), 2.0, 1e-12, 0.0,
+               "E/h of the fixture, exact");
+    TEST_CLOSE(json_real_value(json_object_get(meta, "penalty")), 2.0, 1e-12, 0.0, "penalty_scale 1");
+    TEST_CHECK(json_integer_value(json_object_get(meta, "points_without_hit")) == 0,
+               "a target larger than the plate: every point has a hit");
+    json_t *totals = json_object_get(meta, "totals");
+    TEST_CHECK(json_real_value(json_object_get(totals, "wall_time")) > 0.0, "totals.wall_time missing");
+    json_t *hist = json_object_get(meta, "augmentation_history");
+    TEST_CHECK(json_array_size(hist) >= 1 && json_array_size(hist) <= 4,
+               "history of %zu passes (penalty + at most 3)", json_array_size(hist));
+    TEST_CHECK(json_object_get(json_array_get(hist, 0), "gap_median_abs") != NULL, "pass record incomplete");
+    TEST_CHECK(json_object_get(a->metadata, "forward") != NULL || json_object_size(a->metadata) >= 1,
+               "input metadata not carried");
+    fin_mesh_destroy(&a);
+    fin_mesh_destroy(&b);
+}
+
+/* (c) omitted region: the faces of cells tagged "commissure" get no
+ * traction, so the nodes all of whose faces are tagged have exactly 0. */
+static void test_enforce_omitted_region(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], ini[512], out[512], log[8192];
+    TEST_OK(write_forward(dir, 1, 1, forward, sizeof forward));
+    snprintf(target, sizeof target, "%s/plane.stl", dir);
+    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 7, 0));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    snprintf(out, sizeof out, "%s/omitted.vtkhdf", dir);
+    int rc = run_enforce(log, sizeof log, forward, target, ini, out,
+                         "--set enforce.omit_regions=commissure --set enforce.max_augmentations=2");
+    TEST_CHECK(rc == 0, "exit %d: %s", rc, log);
+    fin_mesh *m = NULL;
+    TEST_OK(read_result(out, &m));
+    const fin_array *t = point_array(m, "enforce_traction"), *om = point_array(m, "enforce_omitted");
+    TEST_CHECK(t && om, "traction / omitted arrays missing");
+    int omitted = 0, free_nodes = 0;
+    for (size_t a = 0; a < m->n_points; a++) {
+        double x = m->points[3 * a];
+        int expect = x < 2.0 + 1e-9; /* cells i < 3 cover x in [0,3]: nodes x <= 2 have only such cells */
+        TEST_CHECK(om->ints[a] == expect, "node %zu (x = %g): enforce_omitted %d, expected %d", a, x,
+                   om->ints[a], expect);
+        if (expect) {
+            TEST_CHECK(t->reals[a] == 0.0, "omitted node %zu: traction %g, exactly 0 expected", a, t->reals[a]);
+            omitted++;
+        } else if (x > 3.5 && m->points[3 * a + 1] > 0.5 && m->points[3 * a + 1] < PLATE_L - 0.5 &&
+                   x < PLATE_L - 0.5)
+            free_nodes += t->reals[a] != 0.0;
+    }
+    TEST_CHECK(omitted == 3 * (PLATE_N + 1), "%d omitted nodes, 33 expected", omitted);
+    TEST_CHECK(free_nodes > 0, "no traction outside the omitted region");
+    json_t *meta = json_object_get(m->metadata, "enforce");
+    TEST_CHECK(json_integer_value(json_object_get(meta, "faces_enforced")) == PLATE_N * PLATE_N - 3 * PLATE_N,
+               "faces_enforced %lld, 70 expected",
+               (long long)json_integer_value(json_object_get(meta, "faces_enforced")));
+    fin_mesh_destroy(&m);
+}
+
+/* (d) a target covering part of the plate: the rest gets no traction, the run
+ * converges, and the points without a hit are counted. */
+static void test_enforce_partial_target(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], ini[512], out[512], log[8192];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    snprintf(target, sizeof target, "%s/half.vtk", dir);
+    TEST_OK(write_target(target, -2.0, 5.0, TARGET_D, 7, 0)); /* covers x, y < 5: a quarter */
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    snprintf(out, sizeof out, "%s/partial.vtkhdf", dir);
+    int rc = run_enforce(log, sizeof log, forward, target, ini, out, "--set enforce.max_augmentations=3");
+    TEST_CHECK(rc == 0, "exit %d: %s", rc, log);
+    fin_mesh *m = NULL;
+    TEST_OK(read_result(out, &m));
+    const fin_array *t = point_array(m, "enforce_traction");
+    for (size_t a = 0; a < m->n_points; a++) {
+        double x = m->points[3 * a], y = m->points[3 * a + 1];
+        /* nodes with x > 5 or y > 5 have only faces with no hit (Gauss points beyond 5) */
+        if (x > 5.0 + 1e-9 || y > 5.0 + 1e-9)
+            TEST_CHECK(t->reals[a] == 0.0, "uncovered node (%g, %g): traction %g", x, y, t->reals[a]);
+    }
+    json_t *meta = json_object_get(m->metadata, "enforce");
+    /* 25 of the 100 faces are under the target: 75 faces x 4 points miss */
+    TEST_CHECK(json_integer_value(json_object_get(meta, "points_without_hit")) == 300,
+               "points_without_hit %lld, 300 expected",
+               (long long)json_integer_value(json_object_get(meta, "points_without_hit")));
+    fin_mesh_destroy(&m);
+}
+
+/* (e) a target beyond the search radius: no hit at all is an error. */
+static void test_enforce_far_target(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], ini[512], out[512], log[8192];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    snprintf(target, sizeof target, "%s/far.stl", dir);
+    TEST_OK(write_target(target, -2.0, 12.0, 50.0, 2, 0));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    snprintf(out, sizeof out, "%s/far.vtkhdf", dir);
+    int rc = run_enforce(log, sizeof log, forward, target, ini, out, "");
+    TEST_CHECK(rc == 1, "far target: exit %d (1 expected): %s", rc, log);
+    TEST_CHECK(strstr(log, "search radius") != NULL, "message does not name the search radius: %s", log);
+    TEST_CHECK(!test_file_exists(out), "output written despite the failure");
+}
+
+/* (f) bad settings and inputs: one clear message, exit 1 or 2, no output. */
+static void test_enforce_bad_settings(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], nodisp[512], target[512], ini[512], out[512], log[8192];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    TEST_OK(write_forward(dir, 0, 0, nodisp, sizeof nodisp));
+    snprintf(target, sizeof target, "%s/plane.stl", dir);
+    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 2, 0));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    snprintf(out, sizeof out, "%s/bad.vtkhdf", dir);
+    struct {
+        const char *sets, *text;
+    } cases[] = {
+        {"--set enforce.penalty=-1kPa/mm", "penalty"},
+        {"--set enforce.al_tolerance=0", "al_tolerance"},
+        {"--set enforce.al_tolerance=-0.1", "al_tolerance"},
+        {"--set enforce.max_augmentations=-1", "max_augmentations"},
+        {"--set enforce.penalty_scale=0", "penalty_scale"},
+        {"--set enforce.search_radius=0mm", "search_radius"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        int rc = run_enforce(log, sizeof log, forward, target, ini, out, cases[k].sets);
+        TEST_CHECK(rc == 1 || rc == 2, "%s: exit %d (1 or 2 expected): %s", cases[k].sets, rc, log);
+        TEST_CHECK(strstr(log, cases[k].text) != NULL, "%s: message does not name %s: %s", cases[k].sets,
+                   cases[k].text, log);
+        TEST_CHECK(!test_file_exists(out), "%s: output written", cases[k].sets);
+    }
+    char missing[512];
+    snprintf(missing, sizeof missing, "%s/no-such-target.stl", dir);
+    int rc = run_enforce(log, sizeof log, forward, missing, ini, out, "");
+    TEST_CHECK(rc == 1 || rc == 2, "missing target: exit %d: %s", rc, log);
+    TEST_CHECK(strstr(log, "no-such-target.stl") != NULL, "message does not name the file: %s", log);
+    TEST_CHECK(!test_file_exists(out), "missing target: output written");
+    rc = run_enforce(log, sizeof log, nodisp, target, ini, out, "");
+    TEST_CHECK(rc == 1 || rc == 2, "forward without displacement: exit %d: %s", rc, log);
+    TEST_CHECK(strstr(log, "displacement") != NULL, "message does not name the array: %s", log);
+    TEST_CHECK(!test_file_exists(out), "no displacement: output written");
+    rc = test_run(log, sizeof log, "%s/finesse-enforce %s %s -c %s", test_bin_dir(), forward, target, ini);
+    TEST_CHECK(rc == 2, "no -o: exit %d (2 expected): %s", rc, log);
+    rc = test_run(log, sizeof log, "%s/finesse-enforce -h", test_bin_dir());
+    TEST_CHECK(rc == 0 && strstr(log, "usage"), "-h: exit %d: %s", rc, log);
+}
+
+TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_output),
+          TEST(test_enforce_omitted_region), TEST(test_enforce_partial_target), TEST(test_enforce_far_target),
+          TEST(test_enforce_bad_settings))
