@@ -40,6 +40,7 @@
 #include "model.h"
 #include "newton.h"
 #include "setup.h"
+#include "stage_options.h"
 #include "surface_io.h"
 
 #include <math.h>
@@ -49,17 +50,12 @@
 #include <string.h>
 
 #define PROGRAM "finesse-enforce"
-#define MAX_SETS 64
 #define MAX_DAMPING 2
 
 typedef struct enforce_ctrl {
     const char *forward_path;
     const char *target_path;
-    const char *config_path;
-    const char *output_path;
-    const char *annulus_path;
-    const char *sets[MAX_SETS];
-    int n_sets;
+    fin_stage_options options;
     int help;
     int verbosity;
 } enforce_ctrl;
@@ -86,20 +82,9 @@ static int parse(int argc, char **argv, enforce_ctrl *c)
     fin_cli cli;
     fin_cli_init(&cli, PROGRAM, argc, argv);
     for (const char *arg; (arg = fin_cli_next(&cli));) {
-        if (fin_cli_standard(&cli, arg))
+        if (fin_cli_standard(&cli, arg) || fin_stage_option(&cli, arg, &c->options))
             continue;
-        if (!strcmp(arg, "-c") || !strcmp(arg, "--config"))
-            fin_cli_value(&cli, &c->config_path, " needs a file name");
-        else if (!strcmp(arg, "-o") || !strcmp(arg, "--output"))
-            fin_cli_value(&cli, &c->output_path, " needs a file name");
-        else if (!strcmp(arg, "--annulus"))
-            fin_cli_value(&cli, &c->annulus_path, " needs a file name");
-        else if (!strcmp(arg, "--set")) {
-            const char *value = NULL;
-            if (fin_cli_value(&cli, &value, " needs section.key=value") &&
-                !fin_cli_add_set(c->sets, &c->n_sets, MAX_SETS, value))
-                fin_cli_error(&cli, "more than %d --set options", MAX_SETS);
-        } else if (fin_cli_is_option(arg))
+        if (fin_cli_is_option(arg))
             fin_cli_unknown(&cli, arg);
         else
             fin_cli_positional(&cli, arg, 2, "FORWARD and TARGET");
@@ -112,8 +97,7 @@ static int parse(int argc, char **argv, enforce_ctrl *c)
         c->forward_path = cli.positional[0];
         c->target_path = cli.positional[1];
     }
-    if (!c->output_path)
-        fin_cli_error(&cli, "no output given (-o enforced.vtkhdf)");
+    fin_stage_require_output(&cli, &c->options, "enforced.vtkhdf");
     return fin_cli_status(&cli);
 }
 
@@ -145,14 +129,14 @@ static int run(const enforce_ctrl *c)
     double t_begin = omp_get_wtime();
     memset(&result, 0, sizeof result);
 
-    if (c->config_path)
-        FIN_TRY(fin_config_read(c->config_path, &cfg));
+    if (c->options.config_path)
+        FIN_TRY(fin_config_read(c->options.config_path, &cfg));
     else
         FIN_TRY(fin_config_create_default(&cfg));
-    for (int i = 0; i < c->n_sets; i++)
-        FIN_TRY(fin_config_set(cfg, c->sets[i]));
+    for (int i = 0; i < c->options.n_sets; i++)
+        FIN_TRY(fin_config_set(cfg, c->options.sets[i]));
     FIN_TRY(fin_mesh_read(c->forward_path, &forward));
-    FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->annulus_path, &model, &setup));
+    FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->options.annulus_path, &model, &setup));
     FIN_TRY(fin_setup_read_state(model, forward, c->forward_path));
 
     fin_enforcement_settings es = {
@@ -351,7 +335,7 @@ static int run(const enforce_ctrl *c)
     FIN_TRY(fin_mesh_set_metadata(out, "enforce", meta));
     meta = NULL;
     FIN_TRY(fin_setup_check_finite(out));
-    FIN_TRY(fin_mesh_write(out, c->output_path, FIN_SPACE_LPS));
+    FIN_TRY(fin_mesh_write(out, c->options.output_path, FIN_SPACE_LPS));
     if (enforcement->misses > 0)
         fin_info("%ld enforced Gauss points found no target within %g mm (no traction there)",
                  enforcement->misses, es.search_radius);

@@ -19,6 +19,7 @@
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
+#include "cli.h"
 #include "config.h"
 #include "log.h"
 #include "material.h"
@@ -26,6 +27,7 @@
 #include "model.h"
 #include "newton.h"
 #include "setup.h"
+#include "stage_options.h"
 #include "surface_io.h"
 
 #include <math.h>
@@ -34,15 +36,12 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MAX_SETS 64
+#define PROGRAM "finesse-forward"
 
 typedef struct forward_ctrl {
     const char *mesh_path;
-    const char *config_path;
-    const char *output_path;
-    const char *annulus_path;
-    const char *sets[MAX_SETS];
-    int n_sets;
+    fin_stage_options options;
+    int help;
     int verbosity;
 } forward_ctrl;
 
@@ -60,54 +59,26 @@ static void usage(FILE *stream)
             "  -v, -q               more / less output;  -h  this help\n");
 }
 
-/* Returns 0 ok, 2 usage error (reported), -1 help printed. */
 static int parse(int argc, char **argv, forward_ctrl *c)
 {
-    int bad = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_next = i + 1 < argc;
-        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-            usage(stdout);
-            return -1;
-        } else if (!strcmp(a, "-v"))
-            c->verbosity = FIN_VERBOSE;
-        else if (!strcmp(a, "-q"))
-            c->verbosity = FIN_QUIET;
-        else if ((!strcmp(a, "-c") || !strcmp(a, "--config")) && has_next)
-            c->config_path = argv[++i];
-        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_next)
-            c->output_path = argv[++i];
-        else if (!strcmp(a, "--annulus") && has_next)
-            c->annulus_path = argv[++i];
-        else if (!strcmp(a, "--set") && has_next) {
-            if (c->n_sets == MAX_SETS) {
-                fin_error(FIN_ERR_USAGE, "more than %d --set options", MAX_SETS);
-                bad = 1;
-                i++;
-            } else
-                c->sets[c->n_sets++] = argv[++i];
-        } else if (a[0] == '-') {
-            fin_error(FIN_ERR_USAGE, "unknown option or missing value: %s", a);
-            bad = 1;
-        } else if (!c->mesh_path)
-            c->mesh_path = a;
-        else {
-            fin_error(FIN_ERR_USAGE, "unexpected argument: %s", a);
-            bad = 1;
-        }
+    fin_cli cli;
+    fin_cli_init(&cli, PROGRAM, argc, argv);
+    for (const char *arg; (arg = fin_cli_next(&cli));) {
+        if (fin_cli_standard(&cli, arg) || fin_stage_option(&cli, arg, &c->options))
+            continue;
+        if (fin_cli_is_option(arg))
+            fin_cli_unknown(&cli, arg);
+        else
+            fin_cli_positional(&cli, arg, 1, "MESH");
     }
-    if (!c->mesh_path) {
-        fin_error(FIN_ERR_USAGE, "no input mesh given");
-        bad = 1;
-    }
-    if (!c->output_path) {
-        fin_error(FIN_ERR_USAGE, "no output given (-o forward.vtkhdf)");
-        bad = 1;
-    }
-    if (bad)
-        usage(stderr);
-    return bad ? 2 : 0;
+    c->help = cli.help;
+    c->verbosity = cli.verbosity;
+    if (c->help)
+        return FIN_OK;
+    if (fin_cli_require_positional(&cli, 1, "the input mesh"))
+        c->mesh_path = cli.positional[0];
+    fin_stage_require_output(&cli, &c->options, "forward.vtkhdf");
+    return fin_cli_status(&cli);
 }
 
 static int run(const forward_ctrl *c)
@@ -121,14 +92,14 @@ static int run(const forward_ctrl *c)
     double t_begin = omp_get_wtime();
     memset(&result, 0, sizeof result);
 
-    if (c->config_path)
-        FIN_TRY(fin_config_read(c->config_path, &cfg));
+    if (c->options.config_path)
+        FIN_TRY(fin_config_read(c->options.config_path, &cfg));
     else
         FIN_TRY(fin_config_create_default(&cfg));
-    for (int i = 0; i < c->n_sets; i++)
-        FIN_TRY(fin_config_set(cfg, c->sets[i]));
+    for (int i = 0; i < c->options.n_sets; i++)
+        FIN_TRY(fin_config_set(cfg, c->options.sets[i]));
     FIN_TRY(fin_mesh_read(c->mesh_path, &mesh));
-    FIN_TRY(fin_setup_model(cfg, mesh, c->mesh_path, c->annulus_path, &model, &setup));
+    FIN_TRY(fin_setup_model(cfg, mesh, c->mesh_path, c->options.annulus_path, &model, &setup));
     FIN_TRY(fin_model_finalize(model));
 
     fin_newton_settings s;
@@ -160,8 +131,8 @@ static int run(const forward_ctrl *c)
     json_object_set_new(meta, "settings", fin_config_to_json(cfg));
     json_object_set_new(meta, "analysis_run", json_string("static"));
     json_object_set_new(meta, "mesh", json_string(c->mesh_path));
-    if (c->annulus_path && setup.annulus_prescribed)
-        json_object_set_new(meta, "annulus", json_string(c->annulus_path));
+    if (c->options.annulus_path && setup.annulus_prescribed)
+        json_object_set_new(meta, "annulus", json_string(c->options.annulus_path));
     if (setup.cef_force > 0.0) {
         json_object_set_new(meta, "cef_direction",
                             json_pack("[f,f,f]", setup.cef_direction[0], setup.cef_direction[1],
@@ -172,7 +143,7 @@ static int run(const forward_ctrl *c)
     json_object_set_new(meta, "totals", totals);
     FIN_TRY(fin_mesh_set_metadata(out, "forward", meta));
     FIN_TRY(fin_setup_check_finite(out));
-    FIN_TRY(fin_mesh_write(out, c->output_path, FIN_SPACE_LPS));
+    FIN_TRY(fin_mesh_write(out, c->options.output_path, FIN_SPACE_LPS));
     if (contact_json)
         fin_info("contact: area %.4g mm^2, coaptation length %.4g mm, min gap %.4g mm",
                  json_real_value(json_object_get(contact_json, "contact_area")),
@@ -197,15 +168,16 @@ int main(int argc, char **argv)
 {
     forward_ctrl c;
     memset(&c, 0, sizeof c);
-    fin_log_init("finesse-forward");
-    int p = parse(argc, argv, &c);
-    if (p < 0)
+    fin_log_init(PROGRAM);
+    int status = parse(argc, argv, &c);
+    if (c.help) {
+        usage(stdout);
         return 0;
-    if (p > 0)
+    }
+    if (status != FIN_OK) {
+        usage(stderr);
         return 2;
+    }
     fin_log_set_verbosity(c.verbosity);
-    int status = run(&c);
-    if (status == FIN_ERR_USAGE)
-        return 2;
-    return status == FIN_OK ? 0 : 1;
+    return fin_cli_exit_code(run(&c));
 }
