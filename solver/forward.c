@@ -92,12 +92,7 @@ static int run(const forward_ctrl *c)
     double t_begin = omp_get_wtime();
     memset(&result, 0, sizeof result);
 
-    if (c->options.config_path)
-        FIN_TRY(fin_config_read(c->options.config_path, &cfg));
-    else
-        FIN_TRY(fin_config_create_default(&cfg));
-    for (int i = 0; i < c->options.n_sets; i++)
-        FIN_TRY(fin_config_set(cfg, c->options.sets[i]));
+    FIN_TRY(fin_config_load(c->options.config_path, c->options.n_sets, c->options.sets, &cfg));
     FIN_TRY(fin_mesh_read(c->mesh_path, &mesh));
     FIN_TRY(fin_setup_model(cfg, mesh, c->mesh_path, c->options.annulus_path, &model, &setup));
     FIN_TRY(fin_model_finalize(model));
