@@ -135,20 +135,25 @@ const fin_config_key fin_config_schema[] = {
     REAL("chordae", "stretch_taut", NONE, "1.03", "(1,inf)", "Stretch at which a chord carries force; beyond it the force grows linearly."),
     TEXT("chordae", "papillary_points", "papillary.mrk.json", "Papillary muscle tips (Slicer markups point list)."),
 
-    /* --- [solver]: Newton and time stepping (issue 5).  Dynamic, steps of at most
-     * 1e-4 s and at least 1e-8 s [paper, Section 2.1.1].  FEBio's defaults are dtol
+    /* --- [solver]: Newton and time stepping (issue 5).  The paper runs FEBio
+     * dynamic, steps of at most 1e-4 s and at least 1e-8 s [paper, Section 2.1.1];
+     * those are the dynamic defaults here.  The default analysis is static: the
+     * mid-systolic shape is the loaded equilibrium, which a static solve reaches
+     * directly (a dynamic run over 50 ms without damping ends still oscillating
+     * about it); dynamic is for closures whose static path is not unique (free
+     * leaflets before they touch).  FEBio's defaults are dtol
      * 0.001, etol 0.01, rtol 0 (off), lstol 0.9, opt_iter 10, max_retries 5
      * [FEBio]; with a consistent tangent Newton converges quadratically, so ours are
      * a factor 10 tighter at the cost of about one iteration, and the residual is
      * checked too (strain targets of issue 7 need |dE1| <= 0.002). */
-    CHOICE("solver", "analysis", "dynamic", "static|dynamic", "Static (load stepping) or implicit dynamic analysis."),
+    CHOICE("solver", "analysis", "static", "static|dynamic", "Static (load stepping to the loaded equilibrium) or implicit dynamic analysis (generalized-alpha over end_time, loads ramped over ramp_time)."),
     REAL("solver", "end_time", TIME, "50 ms", POSITIVE, "End of the forward simulation."),
     REAL("solver", "dt_initial", TIME, "1e-4 s", POSITIVE, "First time step."),
     REAL("solver", "dt_max", TIME, "1e-4 s", POSITIVE, "Largest time step (paper: 1e-4 s)."),
     REAL("solver", "dt_min", TIME, "1e-8 s", POSITIVE, "Smallest time step; a step that fails at it ends the run (paper: 1e-8 s)."),
     INT("solver", "max_iterations", "25", "[1,inf)", "Newton iterations per step before the step is cut."),
     INT("solver", "target_iterations", "10", "[1,inf)", "Iterations per step above which the next step shrinks and below which it grows (FEBio opt_iter)."),
-    INT("solver", "max_retries", "8", "[0,inf)", "Consecutive step cuts before giving up."),
+    INT("solver", "max_retries", "16", "[0,inf)", "Cuts of one step before giving up (0: no limit; static_min_step or dt_min also ends it)."),
     INT("solver", "max_steps", "100000", "[1,inf)", "Largest number of steps (a bound on run time)."),
     REAL("solver", "displacement_tolerance", NONE, "1e-4", POSITIVE, "Relative displacement-increment norm for convergence (FEBio dtol 1e-3)."),
     REAL("solver", "residual_tolerance", NONE, "1e-6", NONNEGATIVE, "Residual norm relative to the step's first one; 0: not checked (FEBio rtol 0)."),
@@ -160,8 +165,8 @@ const fin_config_key fin_config_schema[] = {
     CHOICE("solver", "integrator", "generalized-alpha", "newmark|generalized-alpha", "Implicit time integrator of the dynamic analysis."),
     REAL("solver", "rho_inf", NONE, "0.5", FRACTION, "Spectral radius at infinite frequency of generalized-alpha (1: no numerical damping)."),
     REAL("solver", "rayleigh_alpha", RATE, "0 1/s", NONNEGATIVE, "Mass-proportional Rayleigh damping."),
-    REAL("solver", "rayleigh_beta", TIME, "0 s", NONNEGATIVE, "Stiffness-proportional Rayleigh damping."),
-    CHOICE("solver", "path_following", "none", "none|arc-length", "Path following past limit points (static analysis)."),
+    REAL("solver", "rayleigh_beta", TIME, "0 s", NONNEGATIVE, "Stiffness-proportional Rayleigh damping: not implemented, a value > 0 is refused (use rayleigh_alpha or rho_inf)."),
+    CHOICE("solver", "path_following", "none", "none|arc-length", "Path following past limit points: Crisfield arc length (static analysis; pressure and forces scale with the load factor, so no annulus motion)."),
     REAL("solver", "time_limit", TIME, "0 s", NONNEGATIVE, "Wall-clock limit of a run; 0: none."),
     REAL("solver", "static_initial_step", NONE, "0.1", "(0,1]", "First load step of a static analysis, as a fraction of the full load."),
     REAL("solver", "static_min_step", NONE, "1e-6", "(0,1]", "Smallest load step of a static analysis; a step that fails at it ends the run."),

@@ -99,10 +99,17 @@ static int run(const forward_ctrl *c)
 
     fin_newton_settings s;
     fin_setup_newton_settings(cfg, &s);
-    const char *analysis = fin_config_string(cfg, "solver", "analysis");
-    if (strcmp(analysis, "static") != 0)
-        fin_warning("[solver] analysis = %s is not implemented yet: running a static analysis (no inertia)",
-                    analysis);
+    fin_dynamic_settings dynamic;
+    if (fin_setup_dynamic_settings(cfg, &dynamic)) {
+        if (fin_config_real(cfg, "solver", "rayleigh_beta") > 0.0) {
+            status = fin_error(FIN_ERR_USAGE,
+                               "%s: [solver] rayleigh_beta: stiffness-proportional damping is not implemented; "
+                               "use rayleigh_alpha (mass-proportional) or rho_inf < 1",
+                               c->options.config_path ? c->options.config_path : "settings");
+            goto cleanup;
+        }
+        s.dynamic = &dynamic;
+    }
     fin_info("%zu nodes, %zu elements, %zu equations, %zu annulus nodes%s, %zu chordae%s", model->n_nodes,
              model->n_elements, model->n_eq, setup.annulus_nodes,
              setup.annulus_prescribed ? " (prescribed)" : " (pinned)", setup.chordae,
@@ -124,7 +131,7 @@ static int run(const forward_ctrl *c)
     json_t *totals = fin_setup_totals_json(&result, model);
     json_object_set_new(totals, "wall_time", json_real(omp_get_wtime() - t_begin));
     json_object_set_new(meta, "settings", fin_config_to_json(cfg));
-    json_object_set_new(meta, "analysis_run", json_string("static"));
+    json_object_set_new(meta, "analysis_run", json_string(s.dynamic ? "dynamic" : "static"));
     json_object_set_new(meta, "mesh", json_string(c->mesh_path));
     if (c->options.annulus_path && setup.annulus_prescribed)
         json_object_set_new(meta, "annulus", json_string(c->options.annulus_path));

@@ -49,6 +49,14 @@
  * restart at the same load (with fresh reference norms), up to the given
  * number of passes.  At acceptance fin_model_accept_contact records the
  * contact sides.
+ * Dynamic analysis (settings.dynamic, dynamics.c): t is time (s) and the
+ * load factor min(t / ramp_time, 1); each evaluation turns the static
+ * residual and tangent into the generalized-alpha effective ones (inertia,
+ * damping), the predictor is q_n + dt v_n + dt^2/2 a_n, the step sizes are
+ * dt_initial, dt_min and dt_max, and every accepted step records the stored
+ * and kinetic energies.  Limits common to both: max_retries consecutive cuts
+ * of one step, max_steps accepted steps and time_limit seconds of wall time
+ * end the run with FIN_ERR_CONVERGENCE and a message that names them.
  * The cut/grow logic follows FEBio's auto time stepper (Maas et al., J.
  * Biomech. Eng. 134, 2012); the criteria are FEBio's dtol/etol plus a
  * residual norm.
@@ -57,6 +65,7 @@
  */
 #include "newton.h"
 
+#include "arc_length.h"
 #include "log.h"
 
 #include <math.h>
@@ -120,6 +129,34 @@ static void move(const fin_model *m, const double *base, const double *du, doubl
         trial[i] = m->eq[i] >= 0 ? base[i] + eta * du[m->eq[i]] : base[i];
 }
 
+/* Load factor at time t. */
+static double load_factor(const fin_newton_settings *s, double t)
+{
+    if (!s->dynamic)
+        return t;
+    if (s->dynamic->ramp_time <= 0.0)
+        return 1.0;
+    return fmin(t / s->dynamic->ramp_time, 1.0);
+}
+
+/* One evaluation at state q and time t: the static residual (and tangent into
+ * model->K), kept in R_static (may be NULL) and turned into the effective
+ * dynamic one in R when an integrator is given. */
+static int evaluate(fin_model *m, const fin_newton_settings *s, fin_integrator *integrator,
+                    const double *q, double t, double *R, double *R_static, int tangent,
+                    double *energy, fin_assembly_info *info)
+{
+    int st = fin_model_assemble(m, q, load_factor(s, t), R, tangent, energy, info);
+    if (st != FIN_OK || !integrator)
+        return st;
+    if (R_static)
+        memcpy(R_static, R, m->n_eq * sizeof *R);
+    fin_integrator_effective(integrator, m, q, R, tangent ? m->K : NULL);
+    /* the residual's round-off floor includes that of the inertia forces */
+    info->force_scale = hypot(info->force_scale, fin_integrator_force_scale(integrator, m, q));
+    return FIN_OK;
+}
+
 static int all_finite(size_t n, const double *v)
 {
     for (size_t i = 0; i < n; i++)
@@ -137,9 +174,15 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
     size_t nd = 6 * m->n_nodes, ne = m->n_eq;
     double *start = NULL, *q = NULL, *trial = NULL, *R = NULL, *Rt = NULL, *du = NULL;
     double *alpha_start = NULL, *previous = NULL, dt_previous = 0.0;
+    double *Rs = NULL, *Rst = NULL; /* static residuals (dynamic analysis) */
     int have_previous = 0;
     fin_linear_solver *solver = NULL;
-    double t = 0.0, dt = s->initial_step, t_begin = omp_get_wtime();
+    fin_integrator *integrator = NULL;
+    const fin_dynamic_settings *dyn = s->dynamic;
+    const double t_end = dyn ? dyn->end_time : 1.0;
+    const double min_step = dyn ? dyn->dt_min : s->min_step, max_step = dyn ? dyn->dt_max : s->max_step;
+    double t = 0.0, dt = dyn ? dyn->dt_initial : s->initial_step, t_begin = omp_get_wtime();
+    double stored_energy = 0.0, trial_energy = 0.0;
     double assembly_before = m->seconds_assembly;
     long assemblies_before = m->assemblies;
     size_t cap_steps = 0, cap_iterations = 0;
@@ -153,6 +196,11 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 extrapolate = 1;
     }
     memset(result, 0, sizeof *result);
+    if (s->arc_length) {
+        if (s->dynamic)
+            return fin_error(FIN_ERR_USAGE, "path following (arc length) is for static analyses only");
+        return fin_arc_length_solve(model, settings, result);
+    }
 
     start = fin_malloc(nd * sizeof *start);
     q = fin_malloc(nd * sizeof *q);
@@ -162,15 +210,38 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
     du = fin_malloc((ne + 1) * sizeof *du);
     alpha_start = fin_malloc((m->n_elements + 1) * sizeof *alpha_start);
     previous = fin_malloc(nd * sizeof *previous);
-    if (!previous || !start || !q || !trial || !R || !Rt || !du || !alpha_start) {
+    Rs = fin_malloc((ne + 1) * sizeof *Rs);
+    Rst = fin_malloc((ne + 1) * sizeof *Rst);
+    if (!previous || !start || !q || !trial || !R || !Rt || !du || !alpha_start || !Rs || !Rst) {
         status = fin_error(FIN_ERR_MEMORY, "newton: out of memory (%zu equations)", ne);
         goto cleanup;
     }
     FIN_TRY(fin_linear_solver_create(s->solver, &solver));
     memcpy(start, m->state, nd * sizeof *start);
+    if (dyn) {
+        if (!(dyn->end_time > 0.0 && dyn->dt_min > 0.0 && dyn->dt_max >= dyn->dt_min &&
+              dyn->dt_initial > 0.0 && isfinite(dyn->end_time))) {
+            status = fin_error(FIN_ERR_INPUT,
+                               "dynamic analysis: need end_time > 0 and 0 < dt_min <= dt_max, dt_initial > 0 "
+                               "(got %g, %g, %g, %g s)",
+                               dyn->end_time, dyn->dt_min, dyn->dt_max, dyn->dt_initial);
+            goto cleanup;
+        }
+        dt = fmin(fmax(dt, min_step), max_step);
+        fin_model_apply_constraints(m, start, load_factor(s, 0.0));
+        fin_assembly_info info0;
+        if (fin_model_assemble(m, start, load_factor(s, 0.0), Rs, 0, &stored_energy, &info0) != FIN_OK) {
+            status = fin_error(FIN_ERR_NUMERIC, "dynamic analysis: the initial state cannot be evaluated "
+                                                "(element %lld inverted or out of range)",
+                               (long long)info0.failed_element);
+            goto cleanup;
+        }
+        FIN_TRY(fin_integrator_create(m, dyn, Rs, &integrator));
+    }
+    const double t_tolerance = 1e-12 * t_end;
 
     int step = 0;
-    while (t < 1.0 - 1e-12) {
+    while (t < t_end - t_tolerance) {
         double step_begin = omp_get_wtime();
         int cuts = 0, converged = 0, iteration = 0;
         char reason[200] = "";
@@ -178,22 +249,26 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         double t_new = 0.0, rnorm = 0.0, enorm = 0.0, dnorm = 0.0;
         memcpy(alpha_start, m->alpha, m->n_elements * sizeof *alpha_start);
         for (;;) { /* attempts */
-            if (t + dt > 1.0 - 1e-9)
-                dt = 1.0 - t;
+            if (t + dt > t_end - 1e-9 * t_end)
+                dt = t_end - t;
             for (int k = 0; k < s->n_stops; k++)
-                if (s->stops[k] > t + 1e-12) {
-                    if (t + dt > s->stops[k] - 1e-9)
+                if (s->stops[k] > t + t_tolerance) {
+                    if (t + dt > s->stops[k] - 1e-9 * t_end)
                         dt = s->stops[k] - t;
                     break;
                 }
             t_new = t + dt;
             memcpy(q, start, nd * sizeof *q);
-            /* predictor: extrapolate the free dofs along the last step's increment */
-            if (extrapolate && have_previous && dt_previous > 0.0)
+            if (integrator) { /* predictor: constant acceleration */
+                fin_integrator_begin(integrator, m, dt);
+                fin_integrator_predict(integrator, m, q);
+            } else if (extrapolate && have_previous && dt_previous > 0.0) {
+                /* predictor: extrapolate the free dofs along the last step's increment */
                 for (size_t i = 0; i < nd; i++)
                     if (m->eq[i] >= 0)
                         q[i] += dt / dt_previous * (start[i] - previous[i]);
-            fin_model_apply_constraints(m, q, t_new);
+            }
+            fin_model_apply_constraints(m, q, load_factor(s, t_new));
             converged = 0;
             reason[0] = '\0';
             double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
@@ -201,7 +276,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             fin_assembly_info info;
             for (iteration = 1; iteration <= first - 1 + s->max_iterations; iteration++) {
                 if (!have_tangent) {
-                    int st = fin_model_assemble(m, q, t_new, R, 1, NULL, &info);
+                    int st = evaluate(m, s, integrator, q, t_new, R, Rs, 1, &stored_energy, &info);
                     worst = info.failed_element >= 0 ? info.failed_element : info.worst_element;
                     if (st != FIN_OK) {
                         snprintf(reason, sizeof reason, "element %lld failed (inverted or material out of range)",
@@ -268,7 +343,8 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     if (s->director_predictor && iteration == first && first == 1)
                         FIN_TRY(fin_model_predict_directors(m, trial));
                     int want_tangent = evaluations == 0;
-                    int st = fin_model_assemble(m, trial, t_new, Rt, want_tangent, NULL, &info);
+                    int st = evaluate(m, s, integrator, trial, t_new, Rt, Rst, want_tangent,
+                                      &trial_energy, &info);
                     evaluations++;
                     if (st != FIN_OK || !all_finite(ne, Rt)) {
                         if (++halvings > 12) {
@@ -321,6 +397,9 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 have_tangent = evaluations == 1;
                 memcpy(q, trial, nd * sizeof *q);
                 memcpy(R, Rt, ne * sizeof *R);
+                if (integrator)
+                    memcpy(Rs, Rst, ne * sizeof *Rs);
+                stored_energy = trial_energy;
                 worst = info.worst_element;
                 rnorm = norm2(ne, R);
                 enorm = fabs(eta * s0);
@@ -368,8 +447,9 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     snprintf(reason, sizeof reason, "diverging (|R| %.3g from %.3g)", rnorm, R0);
                     break;
                 }
-                int residual_ok = rnorm <= fmax(s->residual_tolerance * fmax(R0, 1e-3 * R_ref),
-                                                1e-10 * info.force_scale);
+                /* at the round-off floor of the residual the energy norm is round-off too */
+                int at_floor = rnorm <= 1e-10 * info.force_scale;
+                int residual_ok = at_floor || rnorm <= s->residual_tolerance * fmax(R0, 1e-3 * R_ref);
                 /* round-off floor: the residual stopped falling while the update
                  * and the energy are already converged */
                 int floor_reached = iteration > first && rnorm >= 0.5 * r_previous &&
@@ -377,7 +457,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                                     rnorm <= (m->contact ? 1e-3 : 1e-4) * fmax(R0, 1e-3 * R_ref);
                 r_previous = rnorm;
                 if (dnorm <= s->displacement_tolerance * fmax(total, 1e-3 * qnorm) &&
-                    enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref) &&
+                    (at_floor || enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref)) &&
                     (residual_ok || floor_reached)) {
                     if (m->contact) {
                         fin_contact_stats cst;
@@ -428,15 +508,26 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                          s->max_iterations, rnorm);
             result->failed_attempts++;
             cuts++;
+            if (s->max_retries > 0 && cuts > s->max_retries) {
+                snprintf(result->failure, sizeof result->failure,
+                         "step %d, time %.6g (dt %.3g), iteration %d: %s; worst element %lld; "
+                         "the step was cut %d times (max_retries %d)",
+                         step + 1, t_new, dt, iteration, reason, (long long)worst, cuts - 1,
+                         s->max_retries);
+                status = fin_error(FIN_ERR_CONVERGENCE, "%s%sno convergence: %s",
+                                   s->failure_context ? s->failure_context : "",
+                                   s->failure_context ? ": " : "", result->failure);
+                goto cleanup;
+            }
             memcpy(m->alpha, alpha_start, m->n_elements * sizeof *alpha_start);
             fin_verbose("  step %d t %.6g: %s; cutting the step to %.3g", step + 1, t_new,
                         reason, dt * s->cut);
-            if (dt * s->cut < s->min_step) {
+            if (dt * s->cut < min_step) {
                 snprintf(result->failure, sizeof result->failure,
                          "step %d, time %.6g (dt %.3g), iteration %d: %s; worst element %lld; "
                          "minimum step %.3g reached",
                          step + 1, t_new, dt, iteration,
-                         reason, (long long)worst, s->min_step);
+                         reason, (long long)worst, min_step);
                 status = fin_error(FIN_ERR_CONVERGENCE, "%s%sno convergence: %s",
                                    s->failure_context ? s->failure_context : "",
                                    s->failure_context ? ": " : "", result->failure);
@@ -445,6 +536,8 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             dt *= s->cut;
         }
         /* accepted */
+        if (integrator)
+            fin_integrator_accept(integrator, m, q, Rs);
         memcpy(previous, start, nd * sizeof *previous);
         have_previous = 1;
         dt_previous = dt;
@@ -463,16 +556,38 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             cap_steps = nc;
         }
         result->steps[result->n_steps++] = (fin_step_record){
-            t, dt, iteration, cuts, rnorm, enorm, dnorm, omp_get_wtime() - step_begin};
+            t, dt, iteration, cuts, rnorm, enorm, dnorm, omp_get_wtime() - step_begin,
+            integrator ? stored_energy : 0.0, integrator ? fin_integrator_kinetic_energy(integrator) : 0.0};
         fin_progress("step %d: t %.4g dt %.3g, %d iterations, |R| %.2e", step, t, dt, iteration,
                      rnorm);
         if (s->on_step) {
             status = s->on_step(s->context, m, t);
+            if (status == FIN_NEWTON_STOP) {
+                status = FIN_OK;
+                result->stopped = 1;
+                goto cleanup;
+            }
             if (status != FIN_OK)
                 goto cleanup;
         }
         if (cuts == 0 && iteration <= s->target_iterations)
-            dt = fmin(dt * s->grow, s->max_step);
+            dt = fmin(dt * s->grow, max_step);
+        if (t < t_end - t_tolerance && s->max_steps > 0 && step >= s->max_steps) {
+            snprintf(result->failure, sizeof result->failure,
+                     "stopped after step %d at time %.6g of %.6g: max_steps %ld reached", step, t, t_end,
+                     s->max_steps);
+            status = fin_error(FIN_ERR_CONVERGENCE, "%s%s%s", s->failure_context ? s->failure_context : "",
+                               s->failure_context ? ": " : "", result->failure);
+            goto cleanup;
+        }
+        if (t < t_end - t_tolerance && s->time_limit > 0.0 && omp_get_wtime() - t_begin > s->time_limit) {
+            snprintf(result->failure, sizeof result->failure,
+                     "stopped after step %d at time %.6g of %.6g: time_limit %g s of wall time reached",
+                     step, t, t_end, s->time_limit);
+            status = fin_error(FIN_ERR_CONVERGENCE, "%s%s%s", s->failure_context ? s->failure_context : "",
+                               s->failure_context ? ": " : "", result->failure);
+            goto cleanup;
+        }
     }
 cleanup:
     if (solver)
@@ -481,6 +596,9 @@ cleanup:
     result->seconds_assembly = m->seconds_assembly - assembly_before;
     result->assemblies = m->assemblies - assemblies_before;
     fin_linear_solver_destroy(&solver);
+    fin_integrator_destroy(&integrator);
+    fin_free(Rs);
+    fin_free(Rst);
     fin_free(start);
     fin_free(q);
     fin_free(trial);

@@ -1,13 +1,17 @@
-/* newton.h: static Newton-Raphson with line search and adaptive load stepping.
+/* newton.h: Newton-Raphson with line search and adaptive stepping, static
+ * (load stepping) or implicit dynamic (dynamics.h).
  *
- * Pseudo-time t in [0, 1] is the load factor (loads and prescribed dofs ramp
- * linearly).  See newton.c for the criteria and the stepping rules.
+ * Static: pseudo-time t in [0, 1] is the load factor (loads and prescribed
+ * dofs ramp linearly).  Dynamic: t is time in seconds up to end_time, the
+ * load factor min(t / ramp_time, 1).  See newton.c for the criteria and the
+ * stepping rules.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #ifndef FIN_NEWTON_H
 #define FIN_NEWTON_H
 
+#include "dynamics.h"
 #include "model.h"
 #include "sparse.h"
 
@@ -34,10 +38,25 @@ typedef struct fin_newton_settings {
     const char *failure_context;   /* prefix of the failure message ("enforcement step"); NULL: none */
     int contact_augmentations;     /* most augmented-Lagrangian passes per step (0: penalty only) */
     double contact_al_tolerance;   /* -, an AL pass changing the multipliers by less ends them */
-    const double *stops;           /* increasing pseudo times the steps must land on (NULL: none) */
+    const double *stops;           /* increasing times the steps must land on (NULL: none) */
     int n_stops;
+    int max_retries;               /* consecutive cuts of one step before giving up (0: no limit) */
+    long max_steps;                /* most accepted steps (0: no limit) */
+    double time_limit;             /* s of wall time (0: no limit) */
+    /* NULL: static analysis.  Otherwise implicit dynamics; initial_step, min_step and
+     * max_step are then ignored in favour of dynamic->dt_initial, dt_min, dt_max (s). */
+    const fin_dynamic_settings *dynamic;
+    /* Path following (static analysis without moving prescribed dofs): Crisfield's
+     * cylindrical arc length on the translations (arc_length.c).  The first step is
+     * load-controlled with initial_step; the arc length adapts to target_iterations
+     * between arc_min and arc_max times the first one; the run ends when the load
+     * factor reaches 1 (the last step lands on it), after arc_max_steps steps, or
+     * when on_step returns FIN_NEWTON_STOP. */
+    int arc_length;
+    double arc_min, arc_max;       /* -, factors on the first step's arc length */
+    long arc_max_steps;
     /* called after every converged step (may be NULL); a non-zero return stops the solve
-     * with that status */
+     * with that status (FIN_NEWTON_STOP: stops it successfully, result->stopped = 1) */
     int (*on_step)(void *context, const fin_model *model, double time);
     void *context;
 } fin_newton_settings;
@@ -52,6 +71,8 @@ typedef struct fin_step_record {
     double energy;      /* final |du . R| (N mm) */
     double displacement;/* final ||du|| (mm) */
     double seconds;     /* wall time of the step (s) */
+    double stored_energy;  /* N mm: strain (+ spring, contact) energy at the end (dynamic only) */
+    double kinetic_energy; /* N mm (dynamic only) */
 } fin_step_record;
 
 /** One Newton iteration (kept when settings.keep_iterations). */
@@ -76,7 +97,11 @@ typedef struct fin_newton_result {
     long contact_unsettled;       /* converged iterates not accepted because the contact set changed */
     fin_solver_stats solver; /* copy of the linear solver's counters at the end */
     char failure[512];       /* "" on success */
+    int stopped;             /* 1: on_step returned FIN_NEWTON_STOP */
 } fin_newton_result;
+
+/** Returned by on_step to end the solve early and successfully. */
+#define FIN_NEWTON_STOP 100
 
 /** The defaults (documented in newton.c and the README). */
 void fin_newton_settings_default(fin_newton_settings *settings);

@@ -318,10 +318,34 @@ void fin_setup_newton_settings(const fin_config *cfg, fin_newton_settings *s)
             s->contact_al_tolerance = fin_config_real(cfg, "contact", "al_tolerance");
         }
     }
+    s->max_retries = (int)fin_config_int(cfg, "solver", "max_retries");
+    s->max_steps = (long)fin_config_int(cfg, "solver", "max_steps");
+    s->time_limit = fin_config_real(cfg, "solver", "time_limit");
+    if (strcmp(fin_config_string(cfg, "solver", "path_following"), "arc-length") == 0) {
+        s->arc_length = 1;
+        s->arc_max_steps = s->max_steps;
+    }
     const char *ls = fin_config_string(cfg, "solver", "linear_solver");
     s->solver = !strcmp(ls, "cholmod")   ? FIN_SOLVER_CHOLMOD
                 : !strcmp(ls, "umfpack") ? FIN_SOLVER_UMFPACK
                                          : FIN_SOLVER_AUTO;
+}
+
+int fin_setup_dynamic_settings(const fin_config *cfg, fin_dynamic_settings *d)
+{
+    memset(d, 0, sizeof *d);
+    if (strcmp(fin_config_string(cfg, "solver", "analysis"), "dynamic") != 0)
+        return 0;
+    d->end_time = fin_config_real(cfg, "solver", "end_time");
+    d->ramp_time = fin_config_real(cfg, "loads", "ramp_time");
+    d->dt_initial = fin_config_real(cfg, "solver", "dt_initial");
+    d->dt_min = fin_config_real(cfg, "solver", "dt_min");
+    d->dt_max = fin_config_real(cfg, "solver", "dt_max");
+    d->newmark = strcmp(fin_config_string(cfg, "solver", "integrator"), "newmark") == 0;
+    d->rho_inf = fin_config_real(cfg, "solver", "rho_inf");
+    d->rayleigh_alpha = fin_config_real(cfg, "solver", "rayleigh_alpha");
+    d->density = fin_config_real(cfg, "material", "density");
+    return 1;
 }
 
 int fin_setup_write_state(fin_mesh *out, const fin_model *model)
@@ -387,6 +411,11 @@ json_t *fin_setup_history_json(const fin_newton_result *result)
                                                r->cuts, "residual", r->residual, "energy",
                                                r->energy, "displacement", r->displacement,
                                                "wall_time", r->seconds));
+        if (r->kinetic_energy > 0.0 || r->stored_energy > 0.0) { /* dynamic */
+            json_t *last = json_array_get(steps, json_array_size(steps) - 1);
+            json_object_set_new(last, "stored_energy", json_real(r->stored_energy));
+            json_object_set_new(last, "kinetic_energy", json_real(r->kinetic_energy));
+        }
     }
     return steps;
 }

@@ -57,6 +57,14 @@ int fin_setup_contact_output(fin_mesh *out, fin_model *model, json_t **json);
 void fin_setup_newton_settings(const fin_config *config, fin_newton_settings *settings);
 
 /**
+ * Dynamic settings from [solver] (end_time, dt_*, integrator, rho_inf,
+ * rayleigh_alpha), [loads] ramp_time and [material] density.  Returns 1 when
+ * [solver] analysis = dynamic (then point settings.dynamic at @p dynamic),
+ * 0 for a static analysis (@p dynamic zeroed).
+ */
+int fin_setup_dynamic_settings(const fin_config *config, fin_dynamic_settings *dynamic);
+
+/**
  * Write the model state into @p out (a copy of the model's mesh): point
  * arrays "displacement", "director", "director_reference",
  * "thickness_stretch", cell array "eas_alpha", and the strains of

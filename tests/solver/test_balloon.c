@@ -8,6 +8,7 @@
 
 #include "mesh_gen.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -160,4 +161,120 @@ static void test_balloon_lee_sacks(void)
     balloon_case(1);
 }
 
-TEST_MAIN(TEST(test_balloon_neo_hookean), TEST(test_balloon_lee_sacks))
+
+/* Mean stretch of the octant's nodes (radius / reference radius). */
+static double mean_stretch(const fin_model *model)
+{
+    double sum = 0.0, R0 = 0.0;
+    for (size_t a = 0; a < model->n_nodes; a++) {
+        double l0 = 0.0, l = 0.0;
+        for (int k = 0; k < 3; k++) {
+            double x = model->X[3 * a + k] + model->state[6 * a + k];
+            l += x * x;
+            l0 += model->X[3 * a + k] * model->X[3 * a + k];
+        }
+        sum += sqrt(l);
+        R0 += sqrt(l0);
+    }
+    return sum / R0;
+}
+
+typedef struct path_record {
+    double p_ref;          /* MPa at load factor 1 */
+    double H_over_R;
+    int n;
+    double stretch[512], pressure[512];
+    double stop_stretch;   /* end the path here */
+} path_record;
+
+static int record_path(void *context, const fin_model *model, double load_factor)
+{
+    path_record *r = context;
+    double l = mean_stretch(model);
+    if (r->n < 512) {
+        r->stretch[r->n] = l;
+        r->pressure[r->n] = load_factor * r->p_ref;
+        r->n++;
+    }
+    return l >= r->stop_stretch ? FIN_NEWTON_STOP : FIN_OK;
+}
+
+/* Neo-Hookean balloon through and beyond its limit point with arc-length path
+ * following (issue 5, verification 4): the pressure peaks at l = 7^(1/6) =
+ * 1.38309, pR/(mu H) = 1.239463, and falls after it.  Reference load 1.5x
+ * the limit pressure (never reached: the path comes back down); the path is
+ * followed to l = 3.  Every converged point on the path within 1 % of the
+ * closed form (the same membrane-theory tolerance as above); the largest
+ * pressure within 1 % of the limit value; the stretch at it near 1.383.
+ * The path goes to l = 1.8 (make verify: 2.4), not to 3: see below. */
+static void test_balloon_path_following(void)
+{
+    quiet();
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_settings s;
+    fin_newton_result r;
+    memset(&r, 0, sizeof r);
+    const double R = 10.0, H = 0.1;
+    TEST_OK(test_mesh_sphere_octant(R, verify_mode() ? 8 : 6, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
+    mat.mu = 1.0;
+    mat.lambda = 1e4; /* nu 0.49995 */
+    TEST_OK(fin_model_set_section(model, 0, H, 0.0, 2, &mat));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        for (int k = 0; k < 3; k++)
+            if (fabs(mesh->points[3 * a + k]) < 1e-9) {
+                fin_model_fix(model, a, k, 0.0);
+                fin_model_fix(model, a, 3 + k, 0.0);
+            }
+    const double p_limit = 1.239463 * mat.mu * H / R;
+    path_record *rec = calloc(1, sizeof *rec);
+    rec->p_ref = 1.5 * p_limit;
+    rec->H_over_R = H / R;
+    /* make verify: to l = 2.4; default suite: to l = 1.8, well past the limit
+     * point.  Beyond l ~ 2.4 (thickness h / l^2 < 0.2 of the reference, a
+     * nearly incompressible 3D law at k/mu = 1e4) Newton's convergence degrades
+     * (alternating residuals) and the arc length shrinks until it stops at
+     * l ~ 2.5: the path to 3 is not reached (see the issue note). */
+    rec->stop_stretch = verify_mode() ? 2.4 : 1.8;
+    model->pressure = rec->p_ref;
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings_default(&s);
+    s.arc_length = 1;
+    s.initial_step = 0.1;
+    s.arc_max_steps = 400;
+    s.target_iterations = 6;
+    s.on_step = record_path;
+    s.context = rec;
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    TEST_CHECK(r.stopped, "the path reached its end stretch (last %.4f)", rec->n ? rec->stretch[rec->n - 1] : 0.0);
+    double worst = 0.0, p_max = 0.0, l_at_max = 0.0;
+    int after_limit = 0;
+    for (int i = 0; i < rec->n; i++) {
+        double l = rec->stretch[i], p = rec->pressure[i], pc = balloon_pressure(0, l, H / R);
+        worst = fmax(worst, fabs(pc - p) / pc);
+        if (p > p_max) {
+            p_max = p;
+            l_at_max = l;
+        }
+        after_limit += l > 1.6;
+    }
+    if (getenv("FINESSE_TEST_VERBOSE"))
+        printf("balloon path: %d points to stretch %.3f, worst |p - p_closed|/p_closed %.3f %%, max p R/(mu H) "
+               "%.5f at stretch %.4f, %ld iterations, %ld cuts\n",
+               rec->n, rec->n ? rec->stretch[rec->n - 1] : 0.0, 100 * worst, p_max * R / (mat.mu * H), l_at_max,
+               r.total_iterations, r.failed_attempts);
+    TEST_CHECK(after_limit >= 3, "points beyond the limit point (%d with stretch > 1.6)", after_limit);
+    TEST_CLOSE(worst, 0.0, 0.01, 0, "every point on the path within 1 % of the closed form");
+    TEST_CLOSE(p_max, p_limit, 0, 0.01, "limit pressure within 1 % (1.239463 mu H / R)");
+    TEST_CLOSE(l_at_max, 1.38309, 0.05, 0, "the peak near l = 7^(1/6) (path points are discrete)");
+    free(rec);
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+TEST_MAIN(TEST(test_balloon_neo_hookean), TEST(test_balloon_lee_sacks), TEST(test_balloon_path_following))

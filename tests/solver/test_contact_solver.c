@@ -363,5 +363,108 @@ static void test_chordae_force_stretch(void)
     fin_mesh_destroy(&mesh);
 }
 
-TEST_MAIN(TEST(test_patch_matching), TEST(test_patch_non_matching), TEST(test_patch_augmented), TEST(test_stacked_plates),
+
+/* on_step: the smallest contact gap over the run */
+static int record_min_gap(void *context, const fin_model *model, double time)
+{
+    (void)time;
+    fin_contact_stats cst;
+    fin_contact_get_stats(model->contact, &cst);
+    double *min_gap = context;
+    *min_gap = fmin(*min_gap, cst.min_gap);
+    return FIN_OK;
+}
+
+/* Energy in a dynamic impact (issue 6): a free plate thrown at a fixed one
+ * bounces off it.  Penalty 0.1 E/h: contact stiffness 8 N/mm on a 3.2e-9 t
+ * plate, omega = 5e4 rad/s, so the impact lasts pi/omega = 6e-5 s, the
+ * penetration v0/omega = 4e-3 mm = 2 % of h.  Returns the largest and
+ * smallest total energy (kinetic + strain + contact) over the run relative
+ * to the initial kinetic one, the smallest gap and the final mean
+ * displacement of the thrown plate. */
+static void impact(double dt, double rho_inf, double *emax, double *emin, double *min_gap, double *z_end)
+{
+    const double a = 4.0, h = 0.2, v0 = 200.0, rho = 1e-9, gap0 = 0.01;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_result result;
+    memset(&result, 0, sizeof result);
+    int nb = 4, nt = 4;
+    TEST_OK(plate_pair(a, nb, nt, h + gap0, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    size_t n1 = (size_t)(nb + 1) * (size_t)(nb + 1);
+    fin_material mat = neo_hookean(1.0, 0.3);
+    TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
+    for (size_t node = 0; node < n1; node++)
+        for (int d = 0; d < 6; d++)
+            fin_model_fix(model, node, d, 0.0);
+    TEST_OK(add_contact(model, h, fin_contact_auto_penalty(1.0, h, 0.1)));
+    TEST_OK(fin_model_finalize(model));
+    double *v = calloc(6 * model->n_nodes, sizeof *v);
+    for (size_t node = n1; node < model->n_nodes; node++)
+        v[6 * node + 2] = -v0; /* mm/s toward the bottom plate */
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    dyn.end_time = 2.5e-4; /* free flight over gap0 5e-5 s, impact 6e-5 s, flight back */
+    dyn.dt_initial = dyn.dt_max = dt;
+    dyn.dt_min = 1e-10;
+    dyn.rho_inf = rho_inf;
+    dyn.density = rho;
+    dyn.initial_velocity = v;
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    s.dynamic = &dyn;
+    *min_gap = INFINITY;
+    s.on_step = record_min_gap;
+    s.context = min_gap;
+    TEST_OK(fin_newton_solve(model, &s, &result));
+    double e0 = 0.5 * rho * h * a * a * v0 * v0;
+    *emax = 0.0;
+    *emin = INFINITY;
+    for (size_t k = 0; k < result.n_steps; k++) {
+        double e = result.steps[k].stored_energy + result.steps[k].kinetic_energy;
+        *emax = fmax(*emax, e / e0);
+        *emin = fmin(*emin, e / e0);
+    }
+    *z_end = 0.0;
+    for (size_t node = n1; node < model->n_nodes; node++)
+        *z_end += model->state[6 * node + 2] / (double)(model->n_nodes - n1);
+    NOTE("impact dt %.3g rho_inf %.2f: max %.7f E0, min %.5f E0, min gap %.3g mm, mean top displacement at end "
+         "%.4g mm, %zu steps, %ld iterations", dt, rho_inf, *emax, *emin, *min_gap, *z_end, result.n_steps,
+         result.total_iterations);
+    free(v);
+    fin_newton_result_free(&result);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+/* Contact does not inject energy: the total energy may exceed the initial
+ * one only by the time-discretization error at the activation kink (a pair
+ * switches on inside a step), which must vanish under refinement at second
+ * order (measured: 2.1e-3 at dt 2.5e-6, 3.0e-4 at 1e-6: ratio 7 for a step
+ * ratio 2.5, (2.5)^2 = 6.25), and not at all with generalized-alpha's
+ * largest dissipation (rho_inf 0).  Through the contact the total stays
+ * >= 0.95 E0 (contact energy counted, the resolved impact barely damped),
+ * no node passes through (gap >= -5 % of h) and the plate comes back. */
+static void test_impact_energy(void)
+{
+    const double h = 0.2;
+    double emax1, emin1, gap1, z1, emax2, emin2, gap2, z2, emax0, emin0, gap0, z0;
+    impact(2.5e-6, 0.5, &emax1, &emin1, &gap1, &z1);
+    impact(1e-6, 0.5, &emax2, &emin2, &gap2, &z2);
+    impact(2.5e-6, 0.0, &emax0, &emin0, &gap0, &z0);
+    TEST_CHECK(emax1 - 1.0 < 5e-3, "energy excess %.3g at dt 2.5e-6 below 5e-3", emax1 - 1.0);
+    TEST_CHECK(emax2 - 1.0 <= (emax1 - 1.0) / 4.0 + 1e-9,
+               "energy excess falls at second order: %.3g at dt 1e-6 vs %.3g at 2.5e-6 (want ratio >= 4)",
+               emax2 - 1.0, emax1 - 1.0);
+    TEST_CHECK(emax0 <= 1.0 + 1e-6, "rho_inf 0: no energy added (max %.8f E0)", emax0);
+    TEST_CHECK(emin1 >= 0.95 && emin2 >= 0.95, "energy kept through the contact (min %.4f, %.4f E0)", emin1,
+               emin2);
+    TEST_CHECK(gap1 >= -0.05 * h && gap2 >= -0.05 * h && gap0 >= -0.05 * h,
+               "no pass-through: smallest gaps %.3g %.3g %.3g mm >= -5 %% of h", gap1, gap2, gap0);
+    TEST_CHECK(z1 > 0.0 && z2 > 0.0 && z0 > 0.0, "the plate bounced back above its start (%.4g %.4g %.4g mm)",
+               z1, z2, z0);
+}
+
+TEST_MAIN(TEST(test_impact_energy), TEST(test_patch_matching), TEST(test_patch_non_matching), TEST(test_patch_augmented), TEST(test_stacked_plates),
           TEST(test_contact_off_by_default), TEST(test_chordae_force_stretch))

@@ -1,0 +1,287 @@
+/* test_dynamics.c: implicit dynamics (dynamics.c, newton.c with settings.dynamic).
+ *
+ *  - generalized-alpha parameters against Chung & Hulbert's closed forms;
+ *  - lumped mass: the total equals rho h A, the rotary inertia rho h^3/12 A;
+ *  - free vibration of a cantilever strip (small amplitude): the period of
+ *    the tip motion against Euler-Bernoulli's first mode
+ *    omega_1 = 1.8751^2 sqrt(E I / (rho b h L^4)); energy kept by the
+ *    average-acceleration rule (conserving for a linear system) and
+ *    decaying, never growing, with rho_inf = 0.5;
+ *  - a plate thrown at a fixed plate bounces off it: with contact the total
+ *    energy (kinetic + strain + contact) never exceeds the initial one;
+ *  - a pressurised clamped disc with mass-proportional damping settles on
+ *    the static solution.
+ */
+#include "dynamics.h"
+#include "log.h"
+#include "model.h"
+#include "newton.h"
+#include "test.h"
+
+#include "mesh_gen.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void quiet(void)
+{
+    fin_log_set_verbosity(getenv("FINESSE_TEST_VERBOSE") ? FIN_VERBOSE : FIN_QUIET);
+}
+
+static void test_parameters(void)
+{
+    double am, af, b, g;
+    fin_integrator_parameters(1.0, 0, &am, &af, &b, &g);
+    TEST_CLOSE(am, 0.5, 1e-15, 0, "rho 1: alpha_m 1/2 (trapezoidal)");
+    TEST_CLOSE(af, 0.5, 1e-15, 0, "rho 1: alpha_f 1/2");
+    TEST_CLOSE(b, 0.25, 1e-15, 0, "rho 1: beta 1/4");
+    TEST_CLOSE(g, 0.5, 1e-15, 0, "rho 1: gamma 1/2");
+    fin_integrator_parameters(0.0, 0, &am, &af, &b, &g);
+    TEST_CLOSE(am, -1.0, 1e-15, 0, "rho 0: alpha_m -1 (Chung-Hulbert)");
+    TEST_CLOSE(af, 0.0, 1e-15, 0, "rho 0: alpha_f 0");
+    TEST_CLOSE(g, 1.5, 1e-15, 0, "rho 0: gamma 3/2");
+    TEST_CLOSE(b, 1.0, 1e-15, 0, "rho 0: beta 1");
+    fin_integrator_parameters(0.5, 1, &am, &af, &b, &g);
+    TEST_CHECK(am == 0.0 && af == 0.0 && b == 0.25 && g == 0.5, "newmark: average acceleration");
+}
+
+static fin_material svk(double E)
+{
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_SVK;
+    mat.mu = E / 2.0; /* nu = 0 */
+    return mat;
+}
+
+static void test_lumped_mass(void)
+{
+    quiet();
+    const double L = 10.0, b = 2.0, h = 0.1, rho = 3.0;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    TEST_OK(test_mesh_strip(L, b, 7, 3, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat = svk(1e3);
+    TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
+    TEST_OK(fin_model_finalize(model));
+    double *mass = calloc(model->n_eq, sizeof *mass);
+    TEST_OK(fin_dynamics_lumped_mass(model, rho, mass));
+    double translational = 0.0, rotary = 0.0;
+    for (size_t a = 0; a < model->n_nodes; a++) {
+        translational += mass[model->eq[6 * a]];
+        rotary += mass[model->eq[6 * a + 3]];
+    }
+    TEST_CLOSE(translational, rho * h * L * b, 0, 1e-13, "sum of nodal masses = rho h A (round-off)");
+    TEST_CLOSE(rotary, rho * h * h * h / 12.0 * L * b, 0, 1e-13, "director inertia rho h^3/12 A (round-off)");
+    free(mass);
+    /* zero density: refused with a message naming the setting */
+    double *m2 = calloc(model->n_eq, sizeof *m2);
+    fin_log_capture(1);
+    int refused = fin_dynamics_lumped_mass(model, 0.0, m2);
+    fin_log_capture(0);
+    TEST_CHECK(refused == FIN_ERR_INPUT, "density 0 refused");
+    TEST_CHECK(strstr(fin_last_error(), "density") != NULL, "message names the density");
+    fin_clear_error();
+    free(m2);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+/* Tip history of the cantilever (mean w of the tip nodes). */
+typedef struct tip_history {
+    const fin_mesh *mesh;
+    double L;
+    int n;
+    double t[4096], w[4096];
+} tip_history;
+
+static int record_tip(void *context, const fin_model *model, double time)
+{
+    tip_history *h = context;
+    double w = 0.0;
+    int k = 0;
+    for (size_t a = 0; a < h->mesh->n_points; a++)
+        if (h->mesh->points[3 * a] > h->L - 1e-9) {
+            w += model->state[6 * a + 2];
+            k++;
+        }
+    if (h->n < 4096) {
+        h->t[h->n] = time;
+        h->w[h->n] = w / k;
+        h->n++;
+    }
+    return FIN_OK;
+}
+
+/* Free vibration from an initial velocity v0 (x/L)^2 in z; returns the period
+ * (mean spacing of the upward zero crossings) and the energy history range. */
+static void vibrate(int newmark, double rho_inf, double *period, double *energy_max_rel,
+                    double *energy_end_rel)
+{
+    const double L = 10.0, b = 1.0, h = 0.1, E = 1.2e6, rho = 0.1, v0 = 0.2; /* mm/s: tip amplitude ~ 0.06 mm = L/170 */
+    const double omega = 1.8751040687 * 1.8751040687 * sqrt(E * b * h * h * h / 12.0 / (rho * b * h * L * L * L * L));
+    const double T = 2.0 * M_PI / omega;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_result r;
+    memset(&r, 0, sizeof r);
+    TEST_OK(test_mesh_strip(L, b, 32, 1, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat = svk(E);
+    TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        if (mesh->points[3 * a] < 1e-12)
+            for (int k = 0; k < 6; k++)
+                fin_model_fix(model, a, k, 0.0);
+    TEST_OK(fin_model_finalize(model));
+    double *v = calloc(6 * model->n_nodes, sizeof *v);
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        double x = mesh->points[3 * a] / L;
+        v[6 * a + 2] = v0 * x * x;
+        v[6 * a + 3] = -v0 * 2.0 * x / L; /* director follows the slope rate: d = (-w', 0, 1) */
+    }
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    dyn.end_time = 3.2 * T;
+    dyn.ramp_time = 0.0;
+    dyn.dt_initial = dyn.dt_max = T / 100.0;
+    dyn.dt_min = T / 1e4;
+    dyn.newmark = newmark;
+    dyn.rho_inf = rho_inf;
+    dyn.density = rho;
+    dyn.initial_velocity = v;
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    s.dynamic = &dyn;
+    s.line_search_tolerance = 0.0;
+    tip_history *hist = calloc(1, sizeof *hist);
+    hist->mesh = mesh;
+    hist->L = L;
+    s.on_step = record_tip;
+    s.context = hist;
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    /* upward zero crossings after the start (w ~ A sin(omega t)) */
+    double crossings[16];
+    int nc = 0;
+    for (int i = 1; i < hist->n && nc < 16; i++)
+        if (hist->w[i - 1] < 0.0 && hist->w[i] >= 0.0)
+            crossings[nc++] = hist->t[i - 1] + (hist->t[i] - hist->t[i - 1]) * (-hist->w[i - 1]) /
+                                                   (hist->w[i] - hist->w[i - 1]);
+    TEST_CHECK(nc >= 2, "at least two full periods (%d upward crossings)", nc);
+    *period = nc >= 2 ? (crossings[nc - 1] - crossings[0]) / (nc - 1) / T : 0.0;
+    /* energies: the initial one from the initial velocity */
+    double *mass = calloc(model->n_eq, sizeof *mass);
+    TEST_OK(fin_dynamics_lumped_mass(model, rho, mass));
+    double e0 = 0.0;
+    for (size_t i = 0; i < 6 * model->n_nodes; i++)
+        if (model->eq[i] >= 0)
+            e0 += 0.5 * mass[model->eq[i]] * v[i] * v[i];
+    double emax = 0.0;
+    for (size_t k = 0; k < r.n_steps; k++)
+        emax = fmax(emax, r.steps[k].stored_energy + r.steps[k].kinetic_energy);
+    *energy_max_rel = emax / e0;
+    *energy_end_rel = (r.steps[r.n_steps - 1].stored_energy + r.steps[r.n_steps - 1].kinetic_energy) / e0;
+    if (getenv("FINESSE_TEST_VERBOSE"))
+        printf("vibration newmark %d rho %.2f: period/T_EB %.5f, E max/E0 %.6f, E end/E0 %.6f, %zu steps, "
+               "%ld iterations\n",
+               newmark, rho_inf, *period, *energy_max_rel, *energy_end_rel, r.n_steps, r.total_iterations);
+    free(mass);
+    free(hist);
+    free(v);
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_cantilever_vibration(void)
+{
+    quiet();
+    double period, emax, eend;
+    vibrate(1, 0.0, &period, &emax, &eend);
+    /* 32 bilinear elements with lumped mass and dt = T/100 (Newmark's period
+     * elongation (omega dt)^2/12 = 3e-4): within 1 % of the beam's first mode. */
+    TEST_CLOSE(period, 1.0, 0, 0.01, "Newmark: first bending period of the beam within 1 %");
+    /* trapezoidal rule: energy conserving for linear systems; the amplitude
+     * (tip ~ 5e-3 L) leaves a geometric nonlinearity far below 1e-3 */
+    TEST_CLOSE(emax, 1.0, 1e-3, 0, "Newmark: energy kept within 1e-3 (linear regime)");
+    TEST_CLOSE(eend, 1.0, 1e-3, 0, "Newmark: final energy within 1e-3");
+    vibrate(0, 0.5, &period, &emax, &eend);
+    TEST_CLOSE(period, 1.0, 0, 0.01, "generalized-alpha 0.5: low mode period within 1 %");
+    TEST_CHECK(emax <= 1.0 + 1e-6, "generalized-alpha never adds energy (max/E0 %.8f)", emax);
+    TEST_CHECK(eend < 1.0, "generalized-alpha dissipates (E end/E0 %.6f)", eend);
+}
+
+/* A pressurised clamped disc, dynamic with damping, ends at the static answer. */
+static void disc_apex(int dynamic, double *apex_w)
+{
+    *apex_w = 0.0;
+    const double R = 5.0, h = 0.2, p = 0.002;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_result r;
+    memset(&r, 0, sizeof r);
+    TEST_OK(test_mesh_disc(R, 4, 4, 0, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
+    mat.mu = 0.04; /* MPa; E 0.1 MPa, nu 0.25 (any: the run is compared with itself) */
+    mat.lambda = 0.04;
+    TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
+    model->pressure = p;
+    size_t apex = 0;
+    double best = INFINITY;
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        double rr = hypot(mesh->points[3 * a], mesh->points[3 * a + 1]);
+        if (rr > R - 1e-9)
+            for (int k = 0; k < 3; k++)
+                fin_model_fix(model, a, k, 0.0);
+        if (rr < best) {
+            best = rr;
+            apex = a;
+        }
+    }
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    if (dynamic) {
+        dyn.end_time = 0.2;
+        dyn.ramp_time = 0.05;
+        dyn.dt_initial = 1e-3;
+        dyn.dt_max = 5e-3;
+        dyn.dt_min = 1e-7;
+        dyn.rho_inf = 0.5;
+        dyn.density = 1e-9;
+        dyn.rayleigh_alpha = 200.0; /* 1/s: strong, so that 0.15 s after the ramp the
+                                       motion has died out (e^-15 of it) */
+        s.dynamic = &dyn;
+    }
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    double w = model->state[6 * apex + 2];
+    *apex_w = w;
+    if (getenv("FINESSE_TEST_VERBOSE"))
+        printf("disc %s: apex %.6f mm, %zu steps, %ld iterations, kinetic at end %.3g N mm\n",
+               dynamic ? "dynamic" : "static", w, r.n_steps, r.total_iterations,
+               r.n_steps ? r.steps[r.n_steps - 1].kinetic_energy : 0.0);
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_damped_disc_settles(void)
+{
+    quiet();
+    double ws, wd;
+    disc_apex(0, &ws);
+    disc_apex(1, &wd);
+    TEST_CHECK(fabs(ws) > 0.1, "the disc deflects (%g mm)", ws);
+    /* 15 damping time constants after the ramp: the rest of the motion is e^-15 */
+    TEST_CLOSE(wd, ws, 0, 1e-4, "damped dynamic run ends at the static apex (relative 1e-4)");
+}
+
+TEST_MAIN(TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
+          TEST(test_damped_disc_settles))
