@@ -79,6 +79,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("case", "commissure_height", LENGTH, "4 mm", POSITIVE, "tc3: leaflet height at the commissures."),
     REAL("case", "leaflet_tilt", ANGLE, "15 deg", "[0,1.5708)", "tc2, tc3: inward tilt of the open leaflets from the valve axis."),
     REAL("case", "papillary_depth", LENGTH, "22 mm", POSITIVE, "tc2, tc3: papillary muscle tips below the annular plane."),
+    REAL("case", "chordae_closed_depth", LENGTH, "6 mm", NONNEGATIVE, "tc2, tc3: depth below the annular plane at which the free edge makes a chord straight (its rest length: slack while open, taut when closed)."),
     REAL("case", "papillary_radius", LENGTH, "9.5 mm", NONNEGATIVE, "tc2: tips' distance from the axis toward their leaflet; tc3: tips' distance from the axis along the commissural line."),
     REAL("case", "papillary_offset", LENGTH, "2 mm", NULL, "tc3: tips' shift toward the posterior annulus."),
     INT("case", "chordae_count", "24", "[0,10000]", "tc2: chordae per leaflet; tc3: chordae in total (evenly spaced along the free edge)."),

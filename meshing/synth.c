@@ -123,6 +123,7 @@ static void params_from_config(const fin_config *cfg, fin_synth_params *p)
     OVERRIDE_REAL("papillary_radius", papillary_radius)
     OVERRIDE_REAL("papillary_offset", papillary_offset)
     OVERRIDE_INT("chordae_count", chordae)
+    OVERRIDE_REAL("chordae_closed_depth", chordae_closed_depth)
 #undef OVERRIDE_REAL
 #undef OVERRIDE_INT
 }
@@ -159,6 +160,7 @@ static int params_to_config(fin_config *cfg, const fin_synth_params *p)
         PUT("case.papillary_depth=%.17g mm", p->papillary_depth);
         PUT("case.papillary_radius=%.17g mm", p->papillary_radius);
         PUT("case.chordae_count=%d", p->chordae);
+        PUT("case.chordae_closed_depth=%.17g mm", p->chordae_closed_depth);
     }
 #undef PUT
     return FIN_OK;

@@ -33,6 +33,7 @@ int fin_synth_params_default(int test_case, fin_synth_params *p)
         p->papillary_depth = 24.0;
         p->papillary_radius = 6.0;
         p->chordae = 5;
+        p->chordae_closed_depth = 6.0;
         break;
     case 3:
         p->curve_points = 40;
@@ -48,6 +49,7 @@ int fin_synth_params_default(int test_case, fin_synth_params *p)
         p->papillary_radius = 9.5;
         p->papillary_offset = 2.0;
         p->chordae = 24;
+        p->chordae_closed_depth = 6.0;
         break;
     default:
         return fin_error(FIN_ERR_USAGE, "unknown test case %d (1, 2 or 3)", test_case);
@@ -96,8 +98,13 @@ static void tc3_annulus(const fin_synth_params *p, double phi, double x[3])
 }
 
 /* Chordae: n insertion points evenly spaced by arc length on each free-edge curve,
- * each to the nearest tip. */
-static int add_chordae(fin_synth_case *s, size_t per_curve_or_total, int per_curve)
+ * each to the nearest tip.  Rest length: the distance from the tip to the
+ * insertion point lowered or raised to closed_depth below the annular plane
+ * (height plane_z): chordae are slack while the valve is open and straighten
+ * when the free edge closes to that depth, as in a real valve (taut in the
+ * open, diastolic geometry they would keep it from closing). */
+static int add_chordae(fin_synth_case *s, size_t per_curve_or_total, int per_curve, double plane_z,
+                       double closed_depth)
 {
     size_t total = per_curve ? per_curve_or_total * s->n_pairs : per_curve_or_total;
     s->n_chordae = total;
@@ -128,7 +135,11 @@ static int add_chordae(fin_synth_case *s, size_t per_curve_or_total, int per_cur
                 }
             }
             s->chord_tip[k] = best;
-            s->rest_length[k] = bd;
+            double closed[3] = {s->insertions[3 * k], s->insertions[3 * k + 1], plane_z - closed_depth};
+            s->rest_length[k] = dist3(closed, s->tips + 3 * best);
+            if (!(s->rest_length[k] > 0.0))
+                return fin_error(FIN_ERR_INPUT, "chord %zu: its tip lies at the closed insertion point "
+                                                "(chordae_closed_depth %g mm)", k, closed_depth);
         }
         fin_curve_destroy(&curve);
     }
@@ -186,7 +197,7 @@ int fin_synth_build(const fin_synth_params *p, fin_synth_case **out)
             s->tips[3 * l + 1] = (l == 0 ? -1 : 1) * p->papillary_radius;
             s->tips[3 * l + 2] = -p->papillary_depth;
         }
-        FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 1));
+        FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 1, 0.0, p->chordae_closed_depth));
     } else if (p->test_case == 3) {
         if (!(p->cc_diameter > 0 && p->sl_diameter > p->anterior_depth && p->anterior_depth > 0 &&
               p->commissure_height > 0 && p->anterior_height >= p->commissure_height &&
@@ -237,7 +248,7 @@ int fin_synth_build(const fin_synth_params *p, fin_synth_case **out)
         s->tips[3] = p->papillary_radius; /* anterolateral, below AL */
         s->tips[4] = p->papillary_offset;
         s->tips[5] = zmean - p->papillary_depth;
-        FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 0));
+        FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 0, zmean, p->chordae_closed_depth));
     } else {
         FIN_TRY(fin_error(FIN_ERR_USAGE, "unknown test case %d (1, 2 or 3)", p->test_case));
     }

@@ -52,6 +52,8 @@ typedef struct fin_synth_params {
     double papillary_radius;  /**< tips' horizontal distance from the axis (TC3: along x), mm */
     double papillary_offset;  /**< TC3: tips' y (posterior shift), mm */
     int chordae;              /**< chordae per leaflet (TC2) / in total (TC3) */
+    double chordae_closed_depth; /**< depth below the annular plane at which a chord's insertion
+                                      makes it just straight (its rest length), mm */
 } fin_synth_params;
 
 /** The defaults of configs/tcN.ini for @p test_case (1..3). */

@@ -294,11 +294,17 @@ int fin_loads_chordae(fin_model *model, const fin_mesh *mesh, const char *path,
         sp.node = best;
         sp.node_b = -1;
         memcpy(sp.anchor, tip, sizeof tip);
-        sp.rest_length = sqrt(fin_geom_distance2(mesh->points + 3 * best, tip));
+        /* the file's rest length when it gives one, else straight in the mesh's geometry */
+        json_t *rest = json_object_get(chord, "rest_length");
+        if (rest && !json_is_number(rest)) {
+            status = fin_error(FIN_ERR_FORMAT, "%s: chord %zu: \"rest_length\" must be a number (mm)", path, c);
+            goto cleanup;
+        }
+        sp.rest_length = rest ? json_number_value(rest) : sqrt(fin_geom_distance2(mesh->points + 3 * best, tip));
         sp.law = *law;
         if (!(sp.rest_length > 0.0)) {
-            status = fin_error(FIN_ERR_INPUT, "%s: chord %zu: node %lld lies on its papillary tip",
-                               path, c, (long long)best);
+            status = fin_error(FIN_ERR_INPUT, "%s: chord %zu: rest length %g mm (node %lld): must be > 0",
+                               path, c, sp.rest_length, (long long)best);
             goto cleanup;
         }
         FIN_TRY(fin_model_add_spring(model, &sp));

@@ -227,5 +227,48 @@ static void test_forward_prescribed_annulus(void)
     fin_mesh_destroy(&result);
 }
 
-TEST_MAIN(TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
+
+/* [solver] analysis = dynamic through the stage: a damped dynamic run of the
+ * same disc ends on the static apex (its own static run, relative 1e-3: the
+ * damping leaves e^-(rayleigh_alpha (end_time - ramp_time)) = e^-20 of the
+ * motion), records analysis_run = dynamic and per-step energies, and refuses
+ * rayleigh_beta > 0 with a message naming it. */
+static void test_forward_dynamic_stage(void)
+{
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], ini[512], out_s[512], out_d[512], log[8192];
+    TEST_OK(write_disc(dir, mesh_path, sizeof mesh_path));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out_s, sizeof out_s, "%s/static.vtkhdf", dir);
+    snprintf(out_d, sizeof out_d, "%s/dynamic.vtkhdf", dir);
+    write_text(ini, disc_case);
+    int rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s -q", test_bin_dir(), mesh_path, ini, out_s);
+    TEST_CHECK(rc == 0, "static run exit %d: %s", rc, log);
+    rc = test_run(log, sizeof log,
+                  "%s/finesse-forward %s -c %s -o %s -q --set solver.analysis=dynamic --set loads.ramp_time=10ms "
+                  "--set solver.end_time=30ms --set solver.dt_max=1ms --set solver.dt_initial=0.5ms "
+                  "--set 'solver.rayleigh_alpha=1000 1/s'",
+                  test_bin_dir(), mesh_path, ini, out_d);
+    TEST_CHECK(rc == 0, "dynamic run exit %d: %s", rc, log);
+    fin_mesh *a = NULL, *b = NULL;
+    TEST_OK(fin_mesh_read(out_s, &a));
+    TEST_OK(fin_mesh_read(out_d, &b));
+    size_t centre = 4 * 9 + 4;
+    double ws = fin_mesh_point_array(a, "displacement")->reals[3 * centre + 2];
+    double wd = fin_mesh_point_array(b, "displacement")->reals[3 * centre + 2];
+    TEST_CLOSE(wd, ws, 0, 1e-3, "damped dynamic apex = static apex");
+    json_t *fw = json_object_get(b->metadata, "forward");
+    TEST_CHECK(!strcmp(json_string_value(json_object_get(fw, "analysis_run")), "dynamic"), "analysis_run");
+    json_t *hist = json_object_get(fw, "history");
+    json_t *last = json_array_get(hist, json_array_size(hist) - 1);
+    TEST_CHECK(json_object_get(last, "kinetic_energy") && json_object_get(last, "stored_energy"),
+               "dynamic history has the energies");
+    TEST_CLOSE(json_real_value(json_object_get(last, "time")), 0.03, 1e-12, 0, "ends at end_time (s)");
+    fin_mesh_destroy(&a);
+    fin_mesh_destroy(&b);
+    TEST_RUN_EXPECT(log, sizeof log, 2, "rayleigh_beta", "%s/finesse-forward %s -c %s -o %s/x.vtkhdf -q --set solver.analysis=dynamic "
+                    "--set solver.rayleigh_beta=1ms", test_bin_dir(), mesh_path, ini, dir);
+}
+
+TEST_MAIN(TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
           TEST(test_cef_distribution))
