@@ -12,6 +12,7 @@
  */
 #include "gl_context.h"
 
+#include "image.h"
 #include "log.h"
 
 #include <GL/osmesa.h>
@@ -33,6 +34,7 @@ static int bind_buffer(fin_gl_context *c, int width, int height)
     unsigned char *buffer = fin_malloc((size_t)width * (size_t)height * 4);
     if (!buffer)
         return fin_error(FIN_ERR_MEMORY, "out of memory for a %dx%d GL buffer", width, height);
+    fin_image_advise_huge_pages(buffer, (size_t)width * (size_t)height * 4);
     if (!OSMesaMakeCurrent(c->context, buffer, GL_UNSIGNED_BYTE, width, height)) {
         fin_free(buffer);
         return fin_error(FIN_ERR_INTERNAL, "OSMesaMakeCurrent failed for %dx%d", width, height);
@@ -75,6 +77,9 @@ int fin_gl_context_create(int width, int height, fin_gl_context **out)
 
 int fin_gl_context_resize(fin_gl_context *context, int width, int height)
 {
+    /* exactly the size asked for: llvmpipe's pixels depend (slightly) on the buffer
+     * size, so drawing into the corner of a larger one would make a figure depend on
+     * the figures drawn before it */
     if (width == context->width && height == context->height)
         return FIN_OK;
     return bind_buffer(context, width, height);

@@ -102,6 +102,12 @@ void fin_renderer_destroy(fin_renderer **renderer);
  */
 int fin_render_figure(fin_renderer *renderer, const fin_mesh *mesh,
                       const fin_render_options *options, fin_image **out, fin_render_info *info);
+/**
+ * Check @p options against @p mesh without drawing: the errors fin_render_figure
+ * would give for bad options, a missing field or outline tag, an empty mesh or
+ * target (so that a stage making several figures can refuse before writing any).
+ */
+int fin_render_check(const fin_mesh *mesh, const fin_render_options *options);
 /** Final-image pixel coordinates (continuous; pixel centres at +0.5) of a point in a panel. */
 void fin_render_project(const fin_render_panel *panel, const double xyz[3], double *px, double *py);
 /** Parse "atrial", "ventricular", "side", "side2", "all". */

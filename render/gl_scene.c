@@ -72,7 +72,7 @@ static void set_material(const float rgba[4])
 
 static void draw_triangles(const fin_gl_surface *s)
 {
-    if (!s || s->n_vertices == 0)
+    if (!s || s->n_vertices == 0 || (s->index && s->n_indices == 0))
         return;
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
@@ -82,7 +82,10 @@ static void draw_triangles(const fin_gl_surface *s)
         glEnableClientState(GL_TEXTURE_COORD_ARRAY);
         glTexCoordPointer(1, GL_FLOAT, 0, s->texcoord);
     }
-    glDrawArrays(GL_TRIANGLES, 0, (GLsizei)s->n_vertices);
+    if (s->index)
+        glDrawElements(GL_TRIANGLES, (GLsizei)s->n_indices, GL_UNSIGNED_INT, s->index);
+    else
+        glDrawArrays(GL_TRIANGLES, 0, (GLsizei)s->n_vertices);
     glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     glDisableClientState(GL_NORMAL_ARRAY);
     glDisableClientState(GL_VERTEX_ARRAY);

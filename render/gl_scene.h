@@ -2,9 +2,11 @@
  *
  * Only GL calls, no context code (gl_context.h provides the context), so the
  * same drawing works with OSMesa or EGL.  Geometry arrives as flat float
- * arrays prepared by figure.c: unindexed triangles (3 vertices each) with
- * per-vertex normals and, for a coloured field, a 1D texture coordinate into
- * the colormap (so values are interpolated before colour mapping).
+ * arrays prepared by figure.c: triangles with per-vertex normals and, for a
+ * coloured field, a 1D texture coordinate into the colormap (so values are
+ * interpolated before colour mapping); indexed where the vertices are shared
+ * (point fields, plain surfaces: 6x fewer vertices to transform and upload),
+ * 3 vertices per triangle where they are not (cell fields).
  *
  * Lighting: one directional headlight along the view direction, no specular:
  *     colour = base * (FIN_GL_AMBIENT + FIN_GL_DIFFUSE * |n . v|)
@@ -21,12 +23,14 @@
 #define FIN_GL_AMBIENT 0.4
 #define FIN_GL_DIFFUSE 0.6
 
-/** Unindexed triangles. */
+/** Triangles: indexed (3 indices each into shared vertices) or, without indices, 3 vertices each. */
 typedef struct fin_gl_surface {
-    size_t n_vertices;  /**< 3 per triangle */
+    size_t n_vertices;  /**< vertices in the arrays (3 per triangle when unindexed) */
     float *xyz;         /**< 3*n_vertices, mm */
     float *normal;      /**< 3*n_vertices, unit */
     float *texcoord;    /**< n_vertices colormap coordinates, NULL: plain colour */
+    unsigned *index;    /**< n_indices vertex numbers, 3 per triangle; NULL: unindexed */
+    size_t n_indices;
     float rgba[4];      /**< colour (alpha < 1: semi-transparent overlay) when untextured */
 } fin_gl_surface;
 

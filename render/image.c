@@ -12,7 +12,23 @@
 #include "log.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
+#include <sys/mman.h>
+
+void fin_image_advise_huge_pages(void *block, size_t size)
+{
+#ifdef MADV_HUGEPAGE
+    const uintptr_t huge = (uintptr_t)2 << 20;
+    uintptr_t begin = ((uintptr_t)block + huge - 1) & ~(huge - 1);
+    uintptr_t end = ((uintptr_t)block + size) & ~(huge - 1);
+    if (block && end > begin)
+        (void)madvise((void *)begin, end - begin, MADV_HUGEPAGE); /* advice only: failure is harmless */
+#else
+    (void)block;
+    (void)size;
+#endif
+}
 
 int fin_image_create(int width, int height, const unsigned char background[3], fin_image **out)
 {
@@ -28,6 +44,7 @@ int fin_image_create(int width, int height, const unsigned char background[3], f
         fin_free(image);
         return fin_error(FIN_ERR_MEMORY, "out of memory for a %dx%d image", width, height);
     }
+    fin_image_advise_huge_pages(image->rgb, (size_t)width * (size_t)height * 3);
     image->width = width;
     image->height = height;
     const unsigned char *bg = background ? background : white;
@@ -74,6 +91,18 @@ void fin_image_downsample_rgba(fin_image *image, int x, int y, int width, int he
 {
     int n = factor * factor;
     int source_height = height * factor;
+    if (factor == 2 && x >= 0 && y >= 0 && x + width <= image->width && y + height <= image->height) {
+        /* the default: the same sums as below, in a loop the compiler can keep in registers */
+        for (int j = 0; j < height; j++) {
+            const unsigned char *s0 = rgba + 4 * (size_t)(source_height - 1 - 2 * j) * (size_t)source_width;
+            const unsigned char *s1 = s0 - 4 * (size_t)source_width;
+            unsigned char *p = image->rgb + 3 * ((size_t)(y + j) * (size_t)image->width + (size_t)x);
+            for (int i = 0; i < width; i++, s0 += 8, s1 += 8, p += 3)
+                for (int c = 0; c < 3; c++)
+                    p[c] = (unsigned char)((unsigned)(s0[c] + s0[4 + c] + s1[c] + s1[4 + c] + 2) / 4);
+        }
+        return;
+    }
     for (int j = 0; j < height; j++) {
         int ty = y + j;
         if (ty < 0 || ty >= image->height)

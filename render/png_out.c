@@ -17,6 +17,7 @@
 #include "fileio.h"
 #include "log.h"
 
+#include <errno.h>
 #include <png.h>
 #include <setjmp.h>
 #include <string.h>
@@ -38,10 +39,19 @@ static void png_warning_handler(png_structp png, png_const_charp message)
 int fin_png_write(const fin_image *image, const char *path, const char *const *text)
 {
     fin_atomic_file file = {0};
+    FIN_CALL(fin_png_write_uncommitted(image, path, text, &file));
+    return fin_atomic_commit(&file);
+}
+
+int fin_png_write_uncommitted(const fin_image *image, const char *path, const char *const *text,
+                              fin_atomic_file *out)
+{
+    fin_atomic_file file = {0};
     png_structp png = NULL;
     png_infop info = NULL;
     png_textp volatile chunks = NULL;
     int status = FIN_OK;
+    memset(out, 0, sizeof *out);
 
     FIN_TRY(fin_atomic_open(path, &file));
     png = png_create_write_struct(PNG_LIBPNG_VER_STRING, (png_voidp)path, png_error_handler,
@@ -101,7 +111,15 @@ int fin_png_write(const fin_image *image, const char *path, const char *const *t
     png_destroy_write_struct(&png, &info);
     png = NULL;
     info = NULL;
-    FIN_TRY(fin_atomic_commit(&file));
+    /* close now (a full disk shows here, before any figure is renamed into place) */
+    int closed = fflush(file.stream) == 0 && !ferror(file.stream);
+    closed &= fclose(file.stream) == 0;
+    file.stream = NULL;
+    if (!closed) {
+        status = fin_error(FIN_ERR_IO, "%s: write failed: %s", path, strerror(errno));
+        goto cleanup;
+    }
+    *out = file;
 cleanup:
     if (png)
         png_destroy_write_struct(&png, info ? &info : NULL);

@@ -5,6 +5,7 @@
 #ifndef FIN_PNG_OUT_H
 #define FIN_PNG_OUT_H
 
+#include "fileio.h"
 #include "image.h"
 
 /**
@@ -15,6 +16,13 @@
  * chunk is written, so the same image and text give the same bytes.
  */
 int fin_png_write(const fin_image *image, const char *path, const char *const *text);
+/**
+ * As fin_png_write, but leave the file under its temporary name in @p file:
+ * fin_atomic_commit(file) renames it onto @p path, fin_atomic_abort(file)
+ * removes it (a stage writing several figures commits them all at the end).
+ */
+int fin_png_write_uncommitted(const fin_image *image, const char *path, const char *const *text,
+                              fin_atomic_file *file);
 /** Read an 8-bit RGB or RGBA PNG (alpha dropped) into a new image. */
 int fin_png_read(const char *path, fin_image **out);
 

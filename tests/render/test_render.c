@@ -340,6 +340,62 @@ static void test_colorbar_and_cell_field(void)
     fin_mesh_destroy(&mesh);
 }
 
+/* Non-finite point values: the triangles that touch one are drawn grey (0.55 of
+ * white: 140 on a plane facing the headlight, lighting factor 1), the others
+ * keep their colour (the indexed surface shares its points with them, so this
+ * also checks that the grey triangles and the coloured ones are told apart
+ * per triangle, not per point).  Plane 8x8 over [-1, 1]^2, field "x" with NaN
+ * where x > 0.3 (points at x = 0.5, 0.75, 1); fixed range -1:1.  Tolerance:
+ * 1 level for the grey (rounding of 0.55 * 255 = 140.25), 3 for the colours
+ * (as in test_hemisphere_colours: texture filter, modulation, box filter). */
+static void test_nonfinite_values(void)
+{
+    pin_driver();
+    TEST_CHECK(renderer, "renderer");
+    fin_mesh *mesh = NULL;
+    fin_image *image = NULL;
+    fin_render_info info;
+    TEST_OK(build_plane(8, &mesh));
+    fin_array *fx = fin_mesh_point_array(mesh, "x");
+    size_t n_nan = 0;
+    for (size_t p = 0; p < mesh->n_points; p++)
+        if (fx->reals[p] > 0.3) {
+            fx->reals[p] = NAN;
+            n_nan++;
+        }
+    fin_render_options o;
+    fin_render_options_default(&o);
+    o.field = "x";
+    o.width = 640;
+    o.height = 480;
+    o.fixed_range = 1;
+    o.range_min = -1.0;
+    o.range_max = 1.0;
+    TEST_OK(fin_render_figure(renderer, mesh, &o, &image, &info));
+    TEST_CHECK(info.n_nan == n_nan && n_nan == 27, "%zu non-finite points counted, %zu set", info.n_nan, n_nan);
+    const fin_render_panel *p = &info.panels[0];
+    /* cell centres: x = -0.875 + 0.25 i; cell i spans x = -1 + 0.25 i .. -0.75 + 0.25 i, so
+     * cells i >= 5 touch x = 0.5 (NaN): grey; i <= 4 coloured */
+    for (int i = 0; i < 8; i++) {
+        double centre[3] = {-0.875 + 0.25 * i, 0.125, 0.0}, px, py;
+        fin_render_project(p, centre, &px, &py);
+        const unsigned char *got = pixel(image, (int)floor(px), (int)floor(py));
+        if (i >= 5) {
+            double grey[3] = {140.25, 140.25, 140.25};
+            TEST_CHECK(max_channel_diff(got, grey) <= 1, "cell %d (touches NaN): (%d, %d, %d), expected grey 140",
+                       i, got[0], got[1], got[2]);
+        } else {
+            unsigned char cm[3];
+            fin_colormap_lookup(FIN_COLORMAP_VIRIDIS, (centre[0] + 1.0) / 2.0, cm);
+            double want[3] = {cm[0], cm[1], cm[2]};
+            TEST_CHECK(max_channel_diff(got, want) <= 3, "cell %d: (%d, %d, %d), expected viridis(%.3f) = (%d, %d, %d)",
+                       i, got[0], got[1], got[2], (centre[0] + 1.0) / 2.0, cm[0], cm[1], cm[2]);
+        }
+    }
+    fin_image_destroy(&image);
+    fin_mesh_destroy(&mesh);
+}
+
 /* Render a named scene for the baseline comparisons. */
 static int render_scene(const char *name, fin_image **image)
 {
@@ -382,6 +438,36 @@ cleanup:
     return status;
 }
 
+/* Compare @p image with tests/render/baselines/<name>.png.  Over the limit (or
+ * unreadable): write <dir>/<name>.png (the result) and <dir>/<name>-diff.png
+ * (white where equal, darker with the difference) and append a line to @p report.
+ * Returns the RMSE (1e9 when the comparison could not be made). */
+static double compare_baseline(const char *name, const fin_image *image, const char *dir, char *report,
+                               size_t report_size)
+{
+    fin_image *base = NULL, *diff = NULL;
+    char path[512], result[1024], diff_path[1024];
+    snprintf(path, sizeof path, "tests/render/baselines/%s.png", name);
+    int status = fin_png_read(path, &base);
+    double rmse = 1e9;
+    if (status == FIN_OK)
+        status = fin_image_rmse(image, base, &rmse, &diff);
+    if (status != FIN_OK || rmse > BASELINE_RMSE_LIMIT) {
+        snprintf(result, sizeof result, "%s/%s.png", dir, name);
+        snprintf(diff_path, sizeof diff_path, "%s/%s-diff.png", dir, name);
+        fin_png_write(image, result, NULL);
+        if (diff)
+            fin_png_write(diff, diff_path, NULL);
+        size_t used = strlen(report);
+        snprintf(report + used, report_size - used, "\n  %s: RMSE %.3f > %.1f%s%s; result %s, diff %s", name,
+                 rmse, BASELINE_RMSE_LIMIT, status ? ": " : "", status ? fin_last_error() : "", result,
+                 diff ? diff_path : "(none)");
+    }
+    fin_image_destroy(&base);
+    fin_image_destroy(&diff);
+    return rmse;
+}
+
 static void test_baselines(void)
 {
     pin_driver();
@@ -391,8 +477,8 @@ static void test_baselines(void)
     const char *dir = test_tmp_dir();
     char report[8192] = "";
     for (int i = 0; i < 3; i++) {
-        fin_image *image = NULL, *base = NULL, *diff = NULL;
-        char path[512], result[1024], diff_path[1024];
+        fin_image *image = NULL;
+        char path[512];
         snprintf(path, sizeof path, "tests/render/baselines/%s.png", names[i]);
         TEST_OK(render_scene(names[i], &image));
         if (update && strcmp(update, "1") == 0) {
@@ -404,28 +490,67 @@ static void test_baselines(void)
             fin_image_destroy(&image);
         TEST_CHECK(test_file_exists(path), "baseline %s is missing (FINESSE_UPDATE_BASELINES=1 writes it)",
                    path);
-        int status = fin_png_read(path, &base);
-        double rmse = 1e9;
-        if (status == FIN_OK)
-            status = fin_image_rmse(image, base, &rmse, &diff);
-        if (status != FIN_OK || rmse > BASELINE_RMSE_LIMIT) {
-            snprintf(result, sizeof result, "%s/%s.png", dir, names[i]);
-            snprintf(diff_path, sizeof diff_path, "%s/%s-diff.png", dir, names[i]);
-            fin_png_write(image, result, NULL);
-            if (diff)
-                fin_png_write(diff, diff_path, NULL);
-            size_t used = strlen(report);
-            snprintf(report + used, sizeof report - used, "\n  %s: RMSE %.3f > %.1f%s%s; result %s, diff %s",
-                     names[i], rmse, BASELINE_RMSE_LIMIT, status ? ": " : "",
-                     status ? fin_last_error() : "", result, diff ? diff_path : "(none)");
-        }
+        double rmse = compare_baseline(names[i], image, dir, report, sizeof report);
         if (getenv("FINESSE_TEST_VERBOSE"))
             printf("note: baseline %s: RMSE %.3f\n", names[i], rmse);
-        fin_image_destroy(&base);
-        fin_image_destroy(&diff);
         fin_image_destroy(&image);
     }
     TEST_CHECK(report[0] == '\0', "baseline comparisons failed:%s", report);
+}
+
+/* The comparison catches real changes and leaves its evidence: the "plain"
+ * figure 3 % darker, and shifted right by 1 pixel, each exceed the limit (the
+ * measured 6.6-7.3 and 5.9-18.1 of the note at BASELINE_RMSE_LIMIT), and the
+ * failed comparison wrote the result and its diff image next to each other,
+ * the diff white where equal. */
+static void test_baseline_failure_writes_diff(void)
+{
+    pin_driver();
+    TEST_CHECK(renderer, "renderer");
+    if (!test_file_exists("tests/render/baselines/plain.png")) {
+        test_skip("tests/render/baselines/plain.png missing");
+        return;
+    }
+    fin_image *image = NULL, *shifted = NULL, *written = NULL, *diff = NULL;
+    TEST_OK(render_scene("plain", &image));
+    TEST_OK(fin_image_create(image->width, image->height, NULL, &shifted));
+    for (int y = 0; y < image->height; y++)
+        memcpy(shifted->rgb + 3 * ((size_t)y * (size_t)image->width + 1),
+               image->rgb + 3 * (size_t)y * (size_t)image->width, 3 * (size_t)(image->width - 1));
+    size_t n = 3 * (size_t)image->width * (size_t)image->height;
+    for (size_t i = 0; i < n; i++)
+        image->rgb[i] = (unsigned char)lround(0.97 * image->rgb[i]);
+    const char *dir = test_tmp_dir();
+    char report[4096] = "", result[1024], diff_path[1024];
+    double dark = compare_baseline("plain", image, dir, report, sizeof report);
+    TEST_CHECK(dark > BASELINE_RMSE_LIMIT && dark < 1e9, "3 %% darker: RMSE %.3f, limit %.1f", dark,
+               BASELINE_RMSE_LIMIT);
+    snprintf(result, sizeof result, "%s/plain.png", dir);
+    snprintf(diff_path, sizeof diff_path, "%s/plain-diff.png", dir);
+    TEST_OK(fin_png_read(result, &written));
+    TEST_OK(fin_png_read(diff_path, &diff));
+    TEST_CHECK(written->width == image->width && memcmp(written->rgb, image->rgb, n) == 0,
+               "the result next to the diff is the compared image");
+    TEST_CHECK(diff->width == image->width && diff->height == image->height, "diff %dx%d", diff->width,
+               diff->height);
+    /* the background pixel (0, 0): 255 in the baseline, lround(0.97 * 255) = 247 here;
+     * the diff shows 255 - 4 |difference| (fin_image_rmse) */
+    TEST_CHECK(diff->rgb[0] == 255 - 4 * 8, "diff at (0, 0): %d, expected 223", diff->rgb[0]);
+    TEST_CHECK(strstr(report, diff_path) != NULL, "the report names the diff: %s", report);
+    const char *dir2 = test_tmp_dir();
+    report[0] = '\0';
+    double moved = compare_baseline("plain", shifted, dir2, report, sizeof report);
+    TEST_CHECK(moved > BASELINE_RMSE_LIMIT && moved < 1e9, "shifted 1 px: RMSE %.3f, limit %.1f", moved,
+               BASELINE_RMSE_LIMIT);
+    fin_image_destroy(&diff);
+    snprintf(diff_path, sizeof diff_path, "%s/plain-diff.png", dir2);
+    TEST_OK(fin_png_read(diff_path, &diff));
+    TEST_CHECK(diff->rgb[0] == 255 && diff->rgb[1] == 255 && diff->rgb[2] == 255,
+               "shifted: the diff is white where both are background");
+    fin_image_destroy(&image);
+    fin_image_destroy(&shifted);
+    fin_image_destroy(&written);
+    fin_image_destroy(&diff);
 }
 
 /* Same input, same bytes (two renders through the same renderer and a fresh one). */
@@ -641,6 +766,49 @@ static void test_stage(void)
     TEST_OK(fin_png_read(output, &image));
     TEST_CHECK(image->width == 400 && image->height == 300, "size %dx%d", image->width, image->height);
     fin_image_destroy(&image);
+    /* several fields and views in one call: one figure each, OUT-<field>-<view>.png, each
+     * byte for byte the figure a call of its own makes (same context reused: no state leaks
+     * from one figure into the next) */
+    const char *dir = test_tmp_dir();
+    rc = test_run(out, sizeof out, "%s %s -o %s/multi.png --field height,cap --view atrial,side "
+                  "--size 200x150 -q", stage, input, dir);
+    TEST_CHECK(rc == 0, "several figures (%d): %s", rc, out);
+    static const char *const combos[] = {"height-atrial", "height-side", "cap-atrial", "cap-side"};
+    for (int i = 0; i < 4; i++) {
+        char name[1024];
+        snprintf(name, sizeof name, "%s/multi-%s.png", dir, combos[i]);
+        TEST_CHECK(test_file_exists(name), "%s missing", name);
+    }
+    snprintf(output, sizeof output, "%s/multi.png", dir);
+    TEST_CHECK(!test_file_exists(output), "no multi.png when there are several figures");
+    rc = test_run(out, sizeof out, "%s %s -o %s/single.png --field cap --view side --size 200x150 -q",
+                  stage, input, dir);
+    TEST_CHECK(rc == 0, "single figure (%d): %s", rc, out);
+    {
+        char a[1024], b[1024], *da = NULL, *db = NULL;
+        size_t na = 0, nb = 0;
+        snprintf(a, sizeof a, "%s/multi-cap-side.png", dir);
+        snprintf(b, sizeof b, "%s/single.png", dir);
+        TEST_OK(fin_file_read_all(a, &da, &na));
+        TEST_OK(fin_file_read_all(b, &db, &nb));
+        int same = na == nb && memcmp(da, db, na) == 0;
+        fin_free(da);
+        fin_free(db);
+        TEST_CHECK(same, "4th figure of one call and the same figure alone differ (%zu, %zu bytes)", na, nb);
+    }
+    rc = test_run(out, sizeof out, "%s %s -o %s/fields.png --field height,cap -q", stage, input, dir);
+    snprintf(output, sizeof output, "%s/fields-cap.png", dir);
+    TEST_CHECK(rc == 0 && test_file_exists(output), "several fields, one view: OUT-<field>.png (%d): %s", rc,
+               out);
+    /* one bad field: refused before anything is drawn or written */
+    TEST_RUN_EXPECT(out, sizeof out, 2, "'nope'", "%s %s -o %s/fail.png --field height,nope -q", stage, input,
+                    dir);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "listed twice", "%s %s -o %s/fail.png --view side,side", stage, input,
+                    dir);
+    test_run(out, sizeof out, "ls %s", dir);
+    TEST_CHECK(!strstr(out, "fail") && !strstr(out, ".tmp-"), "a refused call left files: %s", out);
+    snprintf(output, sizeof output, "%s/figure.png", test_tmp_dir());
+
     TEST_RUN_EXPECT(out, sizeof out, 2, "'nope'", "%s %s -o %s --field nope -q", stage, input, output);
     TEST_RUN_EXPECT(out, sizeof out, 2, "size", "%s %s -o %s --size 0x100", stage, input, output);
     TEST_RUN_EXPECT(out, sizeof out, 2, "range", "%s %s -o %s --range 2:1", stage, input, output);
@@ -715,6 +883,7 @@ static void test_texas_trivalve(void)
 }
 
 TEST_MAIN(TEST(test_colormap_tables), TEST(test_ticks), TEST(test_hemisphere_colours),
-          TEST(test_colorbar_and_cell_field), TEST(test_baselines), TEST(test_deterministic),
+          TEST(test_colorbar_and_cell_field), TEST(test_nonfinite_values), TEST(test_baselines),
+          TEST(test_baseline_failure_writes_diff), TEST(test_deterministic),
           TEST(test_deformed), TEST(test_bad_inputs), TEST(test_allocation_torture), TEST(test_stage),
           TEST(test_texas_trivalve))
