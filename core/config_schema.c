@@ -126,7 +126,7 @@ const fin_config_key fin_config_schema[] = {
     CHOICE("loads", "pressure_face", "ventricular", "ventricular|atrial", "Leaflet face the pressure acts on."),
     REAL("loads", "cef_force", FORCE, "0 N", NONNEGATIVE, "Total chordae-emulating force on the free-edge nodes, normal to the annulus plane toward the ventricle; 0: off (paper: about 6 N)."),
     BOOL("loads", "annulus_motion", "no", "Prescribe the annular displacement from finesse-annulus; off: annulus pinned."),
-    BOOL("loads", "prescribed_free_edge", "no", "Prescribe the free-edge motion (the paper's other chordae substitute)."),
+    BOOL("loads", "prescribed_free_edge", "no", "Prescribe the free-edge motion (the paper's other chordae substitute): the free_edge nodes follow the displacement of --free-edge FILE (a synthetic case: its truth run), ramped."),
 
     /* --- [chordae]: tension-only springs to papillary points: 2000 mN reached
      * between stretches 1.01 and 1.03 [paper, Section 2.1.1, after Ross 2020]. */
@@ -202,14 +202,16 @@ const fin_config_key fin_config_schema[] = {
     /* --- [metrics]: BLDM and strain statistics (paper Section 2.3.4, Appendix A). */
     REAL("metrics", "within_tolerance", NONE, "0.03", POSITIVE, "Strain error counted as within tolerance (paper: +-0.03)."),
 
-    /* --- [render]: figures (issue 8). */
-    INT("render", "width", "1600", "[1,16384]", "Figure width in pixels."),
-    INT("render", "height", "1200", "[1,16384]", "Figure height in pixels."),
-    WORDS("render", "views", "atrial", "atrial|ventricular|side|all", "Views to draw (comma-separated)."),
-    TEXT("render", "field", "first_principal_strain", "Point or cell array to color by."),
-    CHOICE("render", "colormap", "viridis", "viridis|cividis|coolwarm", "Colormap: perceptually uniform (viridis, cividis) or diverging (coolwarm) for signed errors."),
-    REALS("render", "range", NONE, "", NULL, "Color range as min, max; empty: automatic."),
-    BOOL("render", "edges", "no", "Draw element edges."),
+    /* --- [render]: figures (issue 8).  finesse-render takes its options on the
+     * command line (--size, --view, --field, --colormap, --range, --edges); these keys
+     * are parsed and checked but no stage reads them yet (said in each description). */
+    INT("render", "width", "1600", "[1,16384]", "Not read yet (use finesse-render's options): Figure width in pixels."),
+    INT("render", "height", "1200", "[1,16384]", "Not read yet (use finesse-render's options): Figure height in pixels."),
+    WORDS("render", "views", "atrial", "atrial|ventricular|side|all", "Not read yet (use finesse-render's options): Views to draw (comma-separated)."),
+    TEXT("render", "field", "first_principal_strain", "Not read yet (use finesse-render's options): Point or cell array to color by."),
+    CHOICE("render", "colormap", "viridis", "viridis|cividis|coolwarm", "Not read yet (use finesse-render's options): Colormap: perceptually uniform (viridis, cividis) or diverging (coolwarm) for signed errors."),
+    REALS("render", "range", NONE, "", NULL, "Not read yet (use finesse-render's options): Color range as min, max; empty: automatic."),
+    BOOL("render", "edges", "no", "Not read yet (use finesse-render's options): Draw element edges."),
 
     /* --- [pipeline]: the per-case chain (issue 9, pipeline/case.mk).  A synthetic
      * case's truth is a forward run with the case's own settings; the FINESSE run

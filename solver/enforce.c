@@ -64,7 +64,7 @@ static void usage(FILE *stream)
 {
     fprintf(stream,
             "usage: " PROGRAM " FORWARD.vtkhdf TARGET -c CASE.ini -o enforced.vtkhdf\n"
-            "                       [--annulus annulus_disp.vtkhdf] [--set section.key=value ...]\n"
+            "                       [--annulus annulus_disp.vtkhdf] [--free-edge FILE] [--set section.key=value ...]\n"
             "                       [-v] [-q] [-h]\n"
             "Shape enforcement (FINESSE step 2): pull the forward result onto the target surface\n"
             "with the penalty traction t = (lambda + eps g) n_FE, then augmented-Lagrangian passes.\n"
@@ -73,6 +73,8 @@ static void usage(FILE *stream)
             "  -c, --config FILE    case settings ([enforce] and the loads of the forward run)\n"
             "  -o, --output FILE    result (.vtkhdf), written atomically\n"
             "  --annulus FILE       the annulus displacement the forward run used (annulus_motion)\n"
+            "  --free-edge FILE     the free-edge displacement the forward run used (prescribed_free_edge):\n"
+            "                       point array \"displacement\" on the same points\n"
             "  --set S.K=V          override one setting (repeatable)\n"
             "  -v, -q               more / less output;  -h  this help\n");
 }
@@ -131,7 +133,8 @@ static int run(const enforce_ctrl *c)
 
     FIN_TRY(fin_config_load(c->options.config_path, c->options.n_sets, c->options.sets, &cfg));
     FIN_TRY(fin_mesh_read(c->forward_path, &forward));
-    FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->options.annulus_path, &model, &setup));
+    FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->options.annulus_path,
+                              c->options.free_edge_path, &model, &setup));
     FIN_TRY(fin_setup_read_state(model, forward, c->forward_path));
 
     fin_enforcement_settings es = {

@@ -49,12 +49,14 @@ static void usage(FILE *stream)
 {
     fprintf(stream,
             "usage: finesse-forward MESH.vtkhdf -c CASE.ini -o forward.vtkhdf\n"
-            "                       [--annulus annulus_disp.vtkhdf] [--set section.key=value ...]\n"
+            "                       [--annulus annulus_disp.vtkhdf] [--free-edge FILE] [--set section.key=value ...]\n"
             "                       [-v] [-q] [-h]\n"
             "Forward shell simulation of valve closure (pressure, pinned or moving annulus, CEF).\n"
             "  -c, --config FILE    case settings ([material], [loads], [solver]); default: defaults\n"
             "  -o, --output FILE    result (.vtkhdf), written atomically\n"
             "  --annulus FILE       prescribed annulus displacement (point array \"displacement\")\n"
+            "  --free-edge FILE     prescribed free-edge displacement (prescribed_free_edge):\n"
+            "                       point array \"displacement\" on the same points\n"
             "  --set S.K=V          override one setting (repeatable)\n"
             "  -v, -q               more / less output;  -h  this help\n");
 }
@@ -94,7 +96,8 @@ static int run(const forward_ctrl *c)
 
     FIN_TRY(fin_config_load(c->options.config_path, c->options.n_sets, c->options.sets, &cfg));
     FIN_TRY(fin_mesh_read(c->mesh_path, &mesh));
-    FIN_TRY(fin_setup_model(cfg, mesh, c->mesh_path, c->options.annulus_path, &model, &setup));
+    FIN_TRY(fin_setup_model(cfg, mesh, c->mesh_path, c->options.annulus_path, c->options.free_edge_path,
+                              &model, &setup));
     FIN_TRY(fin_model_finalize(model));
 
     fin_newton_settings s;

@@ -208,8 +208,55 @@ cleanup:
     return status;
 }
 
+/* [loads] prescribed_free_edge: the free-edge nodes (not on the annulus) follow
+ * the displacement of @p path. */
+static int prescribe_free_edge(const fin_config *cfg, fin_model *model, const fin_mesh *mesh,
+                               const char *mesh_path, const char *path, size_t *count)
+{
+    int status = FIN_OK;
+    fin_mesh *source = NULL;
+    int *fe = NULL, *an = NULL;
+    size_t n_fe = 0, n_an = 0;
+    *count = 0;
+    if (!path)
+        return fin_error(FIN_ERR_USAGE, "%s: [loads] prescribed_free_edge = yes needs --free-edge FILE "
+                                        "(a mesh on the same points with a point array \"displacement\")",
+                         fin_config_path(cfg)[0] ? fin_config_path(cfg) : "settings");
+    FIN_TRY(fin_mesh_read(path, &source));
+    fin_array *u = fin_mesh_point_array(source, "free_edge_displacement");
+    if (!u)
+        u = fin_mesh_point_array(source, "displacement");
+    if (!u || u->type != FIN_ARRAY_REAL || u->components != 3 || source->n_points != mesh->n_points) {
+        status = fin_error(FIN_ERR_INPUT,
+                           "%s: expected a point array \"displacement\" (3 components) on the %zu points of %s",
+                           path, mesh->n_points, mesh_path);
+        goto cleanup;
+    }
+    for (size_t i = 0; i < 3 * mesh->n_points; i++)
+        if (!isfinite(u->reals[i])) {
+            status = fin_error(FIN_ERR_INPUT, "%s: displacement of point %zu is not finite", path, i / 3);
+            goto cleanup;
+        }
+    FIN_TRY(fin_loads_tagged_nodes(mesh, "free_edge", &fe, &n_fe));
+    FIN_TRY(fin_loads_tagged_nodes(mesh, "annulus", &an, &n_an));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        if (fe[a] && !an[a]) {
+            for (int k = 0; k < 3; k++)
+                fin_model_fix(model, a, k, u->reals[3 * a + k]);
+            (*count)++;
+        }
+    if (*count == 0)
+        status = fin_error(FIN_ERR_INPUT, "%s: [loads] prescribed_free_edge: no node is tagged free_edge", mesh_path);
+cleanup:
+    fin_free(fe);
+    fin_free(an);
+    fin_mesh_destroy(&source);
+    return status;
+}
+
 int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mesh_path,
-                    const char *annulus_path, fin_model **out, fin_setup_info *info)
+                    const char *annulus_path, const char *free_edge_path, fin_model **out,
+                    fin_setup_info *info)
 {
     int status = FIN_OK;
     fin_model *model = NULL;
@@ -261,10 +308,10 @@ int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mes
                            mesh_path);
         goto cleanup;
     }
-    if (fin_config_bool(cfg, "loads", "prescribed_free_edge")) {
-        status = fin_error(FIN_ERR_INPUT, "%s: [loads] prescribed_free_edge is not implemented yet", settings_name);
-        goto cleanup;
-    }
+    if (fin_config_bool(cfg, "loads", "prescribed_free_edge"))
+        FIN_TRY(prescribe_free_edge(cfg, model, mesh, mesh_path, free_edge_path, &info->free_edge_prescribed));
+    else if (free_edge_path)
+        fin_warning("--free-edge given but [loads] prescribed_free_edge = no: the free edge is not prescribed");
     if (fin_config_bool(cfg, "chordae", "enabled")) {
         char path[4096];
         fin_spring_law law = {fin_config_real(cfg, "chordae", "force"),

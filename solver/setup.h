@@ -24,6 +24,7 @@ typedef struct fin_setup_info {
     double cef_direction[3];   /* unit, toward the ventricle */
     double cef_free_edge_length; /* mm */
     size_t chordae;            /* chordae springs added */
+    size_t free_edge_prescribed; /* free-edge nodes moved by --free-edge (0: none) */
     int contact;               /* 1: contact built ([contact] enabled) */
     double contact_penalty;    /* N/mm^3 (MPa/mm) per node: auto penalty x penalty_scale */
     double contact_search_radius; /* mm */
@@ -37,10 +38,15 @@ int fin_setup_material(const fin_config *config, fin_material *material);
  * or prescribed from @p annulus_path: point array "annulus_displacement" or
  * "displacement" on the mesh's points), follower pressure and CEF.  Not
  * finalized: the caller adds hooks or constraints and calls
- * fin_model_finalize.  @p mesh_path names the mesh in messages.
+ * fin_model_finalize.  @p mesh_path names the mesh in messages.  With
+ * [loads] prescribed_free_edge, the translations of the nodes tagged
+ * free_edge (and not annulus) follow the point array "displacement" (or
+ * "free_edge_displacement") of @p free_edge_path, a mesh on the same points
+ * (e.g. the truth run of a synthetic case), ramped like the annulus.
  */
 int fin_setup_model(const fin_config *config, const fin_mesh *mesh, const char *mesh_path,
-                    const char *annulus_path, fin_model **out, fin_setup_info *info);
+                    const char *annulus_path, const char *free_edge_path, fin_model **out,
+                    fin_setup_info *info);
 
 /**
  * Contact output of the model's current state (no-op without contact):

@@ -14,6 +14,8 @@ int fin_stage_option(fin_cli *cli, const char *arg, fin_stage_options *o)
         fin_cli_value(cli, &o->output_path, " needs a file name");
     else if (!strcmp(arg, "--annulus"))
         fin_cli_value(cli, &o->annulus_path, " needs a file name");
+    else if (!strcmp(arg, "--free-edge"))
+        fin_cli_value(cli, &o->free_edge_path, " needs a file name");
     else if (!strcmp(arg, "--set")) {
         const char *value = NULL;
         if (fin_cli_value(cli, &value, " needs section.key=value") &&

@@ -1,5 +1,6 @@
 /* stage_options.h: the command-line options finesse-forward and
- * finesse-enforce share (-c, -o, --annulus, --set), on top of core/cli.h.
+ * finesse-enforce share (-c, -o, --annulus, --free-edge, --set), on top of
+ * core/cli.h.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -14,6 +15,7 @@ typedef struct fin_stage_options {
     const char *config_path;   /* -c, --config: the case file (NULL: defaults) */
     const char *output_path;   /* -o, --output: the result */
     const char *annulus_path;  /* --annulus: prescribed annulus displacement */
+    const char *free_edge_path; /* --free-edge: prescribed free-edge displacement */
     const char *sets[FIN_STAGE_MAX_SETS]; /* --set section.key=value, in order */
     int n_sets;
 } fin_stage_options;

@@ -258,7 +258,7 @@ static void test_contact_off_by_default(void)
     fin_setup_info info;
     TEST_OK(test_mesh_disc(10.0, 6, 4, 0, &mesh));
     TEST_OK(fin_config_create_default(&cfg));
-    TEST_OK(fin_setup_model(cfg, mesh, "disc", NULL, &model, &info));
+    TEST_OK(fin_setup_model(cfg, mesh, "disc", NULL, NULL, &model, &info));
     TEST_CHECK(model->contact == NULL && info.contact == 0 && model->contact_x == NULL,
                "contact built for a case without [contact] enabled");
     TEST_OK(fin_model_finalize(model));
@@ -273,7 +273,7 @@ static void test_contact_off_by_default(void)
     fin_mesh_destroy(&out);
     fin_model_destroy(&model);
     TEST_OK(fin_config_set(cfg, "contact.enabled=yes"));
-    TEST_OK(fin_setup_model(cfg, mesh, "disc", NULL, &model, &info));
+    TEST_OK(fin_setup_model(cfg, mesh, "disc", NULL, NULL, &model, &info));
     TEST_CHECK(model->contact != NULL && info.contact == 1, "[contact] enabled built no contact");
     fin_model_destroy(&model);
     fin_config_destroy(&cfg);
@@ -322,7 +322,7 @@ static void test_chordae_force_stretch(void)
     TEST_OK(fin_config_set(cfg, "chordae.enabled=yes"));
     TEST_OK(fin_config_set(cfg, "chordae.force=500 mN"));
     TEST_OK(fin_config_set(cfg, "loads.pressure=13.3 kPa"));
-    TEST_OK(fin_setup_model(cfg, mesh, "disc", NULL, &model, &info));
+    TEST_OK(fin_setup_model(cfg, mesh, "disc", NULL, NULL, &model, &info));
     TEST_CHECK(info.chordae == 1 && model->n_springs == 1, "one chord expected, %zu", info.chordae);
     TEST_CHECK(model->springs[0].node == (int64_t)centre && model->springs[0].node_b < 0,
                "the chord joins the free-edge node nearest its insertion point");

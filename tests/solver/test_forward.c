@@ -11,6 +11,7 @@
 
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static void write_text(const char *path, const char *text)
 {
@@ -270,5 +271,68 @@ static void test_forward_dynamic_stage(void)
                     "--set solver.rayleigh_beta=1ms", test_bin_dir(), mesh_path, ini, dir);
 }
 
-TEST_MAIN(TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
+/* [loads] prescribed_free_edge with --free-edge: the nodes tagged free_edge
+ * (here the inner ring of the disc, r < 3 mm) follow the file's displacement
+ * (1 mm down) exactly, the rest of the disc (rim pinned, no pressure) follows
+ * between 0 and 1 mm; a missing file and a mesh with other points are refused
+ * with messages naming them, and nothing is written. */
+static void test_forward_prescribed_free_edge(void)
+{
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], disp[512], bad[512], ini[512], out[512], log[8192];
+    fin_mesh *mesh = NULL, *result = NULL, *other = NULL;
+    TEST_OK(test_mesh_disc(12.0, 8, 5, 1, &mesh));
+    fin_array *tag = NULL, *u = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &tag));
+    size_t tagged = 0;
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        tag->ints[a] = hypot(mesh->points[3 * a], mesh->points[3 * a + 1]) < 3.0;
+        tagged += (size_t)tag->ints[a];
+    }
+    TEST_CHECK(tagged >= 4, "inner ring tagged (%zu nodes)", tagged);
+    snprintf(mesh_path, sizeof mesh_path, "%s/mesh.vtkhdf", dir);
+    TEST_OK(fin_mesh_write(mesh, mesh_path, FIN_SPACE_LPS));
+    TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        u->reals[3 * a + 2] = -1.0;
+    snprintf(disp, sizeof disp, "%s/truth.vtkhdf", dir);
+    TEST_OK(fin_mesh_write(mesh, disp, FIN_SPACE_LPS));
+    TEST_OK(test_mesh_disc(12.0, 4, 3, 1, &other));
+    fin_array *uo = NULL;
+    TEST_OK(fin_mesh_add_point_array(other, "displacement", FIN_ARRAY_REAL, 3, &uo));
+    snprintf(bad, sizeof bad, "%s/other.vtkhdf", dir);
+    TEST_OK(fin_mesh_write(other, bad, FIN_SPACE_LPS));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out, sizeof out, "%s/forward.vtkhdf", dir);
+    write_text(ini, "[material]\nmodel = neo-hookean\n[loads]\npressure = 0 kPa\nprescribed_free_edge = yes\n"
+                    "[solver]\nanalysis = static\n");
+    int rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s --free-edge %s -q", test_bin_dir(),
+                      mesh_path, ini, out, disp);
+    TEST_CHECK(rc == 0, "finesse-forward exit %d: %s", rc, log);
+    TEST_OK(fin_mesh_read(out, &result));
+    fin_array *ru = fin_mesh_point_array(result, "displacement");
+    double worst = 0.0;
+    int between = 1;
+    for (size_t a = 0; a < result->n_points; a++) {
+        double w = ru->reals[3 * a + 2];
+        if (tag->ints[a])
+            worst = fmax(worst, fabs(w + 1.0));
+        else
+            between &= w <= 1e-12 && w >= -1.0 - 1e-12;
+    }
+    TEST_CLOSE(worst, 0.0, 1e-12, 0, "free-edge nodes exactly at the prescribed displacement (constrained dofs)");
+    TEST_CHECK(between, "the other nodes between the pinned rim and the prescribed ring");
+    char missing[600];
+    snprintf(missing, sizeof missing, "%s/missing.vtkhdf", dir);
+    TEST_RUN_EXPECT(log, sizeof log, 2, "--free-edge", "%s/finesse-forward %s -c %s -o %s -q", test_bin_dir(),
+                    mesh_path, ini, missing);
+    TEST_RUN_EXPECT(log, sizeof log, 1, "other.vtkhdf", "%s/finesse-forward %s -c %s -o %s --free-edge %s -q",
+                    test_bin_dir(), mesh_path, ini, missing, bad);
+    TEST_CHECK(access(missing, F_OK) != 0, "no output after a refused run");
+    fin_mesh_destroy(&mesh);
+    fin_mesh_destroy(&other);
+    fin_mesh_destroy(&result);
+}
+
+TEST_MAIN(TEST(test_forward_prescribed_free_edge), TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
           TEST(test_cef_distribution))
