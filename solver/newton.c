@@ -522,6 +522,16 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             memcpy(m->alpha, alpha_start, m->n_elements * sizeof *alpha_start);
             fin_verbose("  step %d t %.6g: %s; cutting the step to %.3g", step + 1, t_new,
                         reason, dt * s->cut);
+            if (s->time_limit > 0.0 && omp_get_wtime() - t_begin > s->time_limit) {
+                snprintf(result->failure, sizeof result->failure,
+                         "step %d, time %.6g (dt %.3g), iteration %d: %s; time_limit %g s of wall time "
+                         "reached while cutting the step",
+                         step + 1, t_new, dt, iteration, reason, s->time_limit);
+                status = fin_error(FIN_ERR_CONVERGENCE, "%s%sno convergence: %s",
+                                   s->failure_context ? s->failure_context : "",
+                                   s->failure_context ? ": " : "", result->failure);
+                goto cleanup;
+            }
             if (dt * s->cut < min_step) {
                 snprintf(result->failure, sizeof result->failure,
                          "step %d, time %.6g (dt %.3g), iteration %d: %s; worst element %lld; "
