@@ -42,8 +42,11 @@
 
 PIPE_THREADS ?= 1
 RENDER_SIZE  ?= 1200x900
+# PIPE_STEP_TIMEOUT: wall-clock limit of each step in seconds (0: none); a step that
+# runs longer is killed and the case fails with "timed out" (pipeline/nightly sets it).
+PIPE_STEP_TIMEOUT ?= 0
 PIPE_ENV  = OMP_NUM_THREADS=$(PIPE_THREADS) OPENBLAS_NUM_THREADS=1 GALLIUM_DRIVER=llvmpipe
-PIPE_STEP = $(PIPE_ENV) pipeline/run-step --bin $(BIN)
+PIPE_STEP = $(PIPE_ENV) pipeline/run-step --bin $(BIN) $(if $(filter-out 0,$(PIPE_STEP_TIMEOUT)),--timeout $(PIPE_STEP_TIMEOUT))
 
 # finesse-enforce is used as soon as it is a stage of the build (solver_STAGES) or
 # its binary exists.
@@ -51,10 +54,8 @@ ENFORCE_BIN := $(BIN)/finesse-enforce
 PIPE_HAVE_ENFORCE := $(if $(filter $(ENFORCE_BIN),$(STAGE_BINS))$(wildcard $(ENFORCE_BIN)),yes,no)
 PIPE_RESULT := $(if $(filter yes,$(PIPE_HAVE_ENFORCE)),enforced,forward)
 
-# PIPE_STAGE_DEPS=no drops the stage binaries from the prerequisites: the chain then
-# neither rebuilds them nor reruns because they were relinked (tests, Slurm tasks).
-PIPE_STAGE_DEPS ?= yes
-pipe_bin = $(if $(filter no,$(PIPE_STAGE_DEPS)),,$(BIN)/finesse-$(1))
+# PIPE_STAGE_DEPS=no drops the stage binaries from the prerequisites (pipe_bin, defined
+# in pipeline/cases.mk, which is read first).
 
 # --- the chain of one case ---------------------------------------------------
 # $(1) name   $(2) kind (tc1|tc2|tc3|real)   $(3) annulus motion (yes|no)
@@ -187,18 +188,22 @@ ifneq ($(strip $(CASE)),)
 endif
 
 # --- batches ------------------------------------------------------------------
-# make nightly [NIGHTLY_DIR=configs] [NIGHTLY_JOBS=2]: every case of a folder, -k -j N,
-# summary in $(RUNS)/nightly/summary.{csv,md} (pipeline/nightly).
+# make nightly [NIGHTLY_DIR=configs] [NIGHTLY_JOBS=2] [NIGHTLY_STEP_TIMEOUT=3600]: every
+# case of a folder, -k -j N, each step killed after the timeout (s), summary in
+# $(RUNS)/nightly/summary.{csv,md,html} (pipeline/nightly).
 NIGHTLY_DIR  ?= configs
 NIGHTLY_JOBS ?= 2
-# make study-NAME [STUDY_CASES=tc1,tc2,tc3] [STUDY_SAMPLES=N]: pipeline/study NAME.
+NIGHTLY_STEP_TIMEOUT ?= 3600
+# make study-NAME [STUDY_CASES=tc1,tc2,tc3|path/to/case,...] [STUDY_SAMPLES=N]
+# [STUDY_SEED=S] [STUDY_JOBS=2]: pipeline/study NAME into $(RUNS)/study-NAME/.
 STUDY_CASES  ?= tc1
 STUDY_JOBS   ?= 2
 PIPE_STUDIES := runtime penalty al-tolerance pressure noise c0 c1 c2 thickness cef regions free-edge
 
 .PHONY: nightly report test-slurm $(addprefix study-,$(PIPE_STUDIES)) studies
 nightly: pipe-stages
-	$(Q)pipeline/nightly $(NIGHTLY_DIR) -j $(NIGHTLY_JOBS) --runs $(RUNS) --bin $(BIN) --build $(BUILD)
+	$(Q)pipeline/nightly $(NIGHTLY_DIR) -j $(NIGHTLY_JOBS) --runs $(RUNS) --bin $(BIN) --build $(BUILD) \
+	    --step-timeout $(NIGHTLY_STEP_TIMEOUT)
 
 # make report: every $(RUNS)/*/summary.json into $(RUNS)/report/ (CSV, error vs run time).
 report: $(BIN)/finesse-report
@@ -206,7 +211,7 @@ report: $(BIN)/finesse-report
 
 $(addprefix study-,$(PIPE_STUDIES)): study-%: pipe-stages
 	$(Q)$(PIPE_ENV) pipeline/study $* --cases $(STUDY_CASES) --runs $(RUNS) -j $(STUDY_JOBS) --bin $(BIN) \
-	    --build $(BUILD) $(if $(STUDY_SAMPLES),--samples $(STUDY_SAMPLES))
+	    --build $(BUILD) $(if $(STUDY_SAMPLES),--samples $(STUDY_SAMPLES)) $(if $(STUDY_SEED),--seed $(STUDY_SEED))
 studies: $(addprefix study-,$(PIPE_STUDIES))
 
 # The Slurm path on a single-node Slurm started on localhost (root; installs slurm-wlm).

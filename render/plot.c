@@ -27,6 +27,7 @@ typedef struct plot_series {
     char *label;
     size_t n;
     double *x, *y, *lo, *hi; /* lo, hi may be NULL */
+    char **point_labels;     /* n texts or NULL (scatter only) */
     int pareto;
 } plot_series;
 
@@ -35,6 +36,9 @@ typedef struct plot_axis {
     int log_scale;
     int fixed;
     double min, max; /* fixed range, or computed at render */
+    int n_ticks;     /* > 0: these ticks and labels instead of the automatic ones */
+    double *tick_values;
+    char **tick_labels;
 } plot_axis;
 
 struct fin_plot {
@@ -73,8 +77,34 @@ int fin_plot_create(int width, int height, fin_plot **out)
     return FIN_OK;
 }
 
+static void free_texts(char **texts, size_t n)
+{
+    if (!texts)
+        return;
+    for (size_t i = 0; i < n; ++i)
+        fin_free(texts[i]);
+    fin_free(texts);
+}
+
+/* A copy of n texts (NULL entries stay NULL); NULL with *status set when out of memory. */
+static char **copy_texts(const char *const *texts, size_t n, int *status)
+{
+    if (!texts || *status != FIN_OK)
+        return NULL;
+    char **c = fin_calloc(n ? n : 1, sizeof *c);
+    for (size_t i = 0; c && i < n; ++i)
+        if (texts[i] && !(c[i] = fin_strdup(texts[i]))) {
+            free_texts(c, n);
+            c = NULL;
+        }
+    if (!c)
+        *status = fin_error(FIN_ERR_MEMORY, "out of memory for plot labels");
+    return c;
+}
+
 static void series_free(plot_series *s)
 {
+    free_texts(s->point_labels, s->n);
     fin_free(s->label);
     fin_free(s->x);
     fin_free(s->y);
@@ -91,8 +121,11 @@ void fin_plot_destroy(fin_plot **plot)
         series_free(&p->series[i]);
     fin_free(p->series);
     fin_free(p->title);
-    fin_free(p->axis[0].label);
-    fin_free(p->axis[1].label);
+    for (int a = 0; a < 2; ++a) {
+        fin_free(p->axis[a].label);
+        fin_free(p->axis[a].tick_values);
+        free_texts(p->axis[a].tick_labels, (size_t)p->axis[a].n_ticks);
+    }
     fin_free(p);
     *plot = NULL;
 }
@@ -135,6 +168,35 @@ int fin_plot_set_range(fin_plot *plot, enum fin_plot_axis_id axis, double min, d
     return FIN_OK;
 }
 
+int fin_plot_set_ticks(fin_plot *plot, enum fin_plot_axis_id axis, size_t n, const double *values,
+                       const char *const *labels)
+{
+    if (axis != FIN_PLOT_X && axis != FIN_PLOT_Y)
+        return fin_error(FIN_ERR_USAGE, "plot axis %d is neither x nor y", (int)axis);
+    if (n > 64 || (n > 0 && (!values || !labels)))
+        return fin_error(FIN_ERR_USAGE, "plot ticks: %zu values (at most 64, with their labels)", n);
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(values[i]) || !labels[i])
+            return fin_error(FIN_ERR_USAGE, "plot tick %zu: not a finite value with a label", i);
+    plot_axis *a = &plot->axis[axis];
+    int status = FIN_OK;
+    double *v = n ? fin_malloc(n * sizeof *v) : NULL;
+    char **t = copy_texts(labels, n, &status);
+    if (n && (!v || !t)) {
+        fin_free(v);
+        free_texts(t, n);
+        return status != FIN_OK ? status : fin_error(FIN_ERR_MEMORY, "out of memory for plot ticks");
+    }
+    if (n)
+        memcpy(v, values, n * sizeof *v);
+    fin_free(a->tick_values);
+    free_texts(a->tick_labels, (size_t)a->n_ticks);
+    a->tick_values = v;
+    a->tick_labels = t;
+    a->n_ticks = (int)n;
+    return FIN_OK;
+}
+
 static double *copy_array(const double *a, size_t n, int *status)
 {
     if (!a || *status != FIN_OK)
@@ -149,7 +211,8 @@ static double *copy_array(const double *a, size_t n, int *status)
 }
 
 static int add_series(fin_plot *p, int type, const char *label, size_t n, const double *x,
-                      const double *y, const double *lo, const double *hi, int pareto)
+                      const double *y, const double *lo, const double *hi,
+                      const char *const *point_labels, int pareto)
 {
     if (!x || !y)
         return fin_error(FIN_ERR_USAGE, "plot series '%s' without x or y", label ? label : "");
@@ -160,7 +223,7 @@ static int add_series(fin_plot *p, int type, const char *label, size_t n, const 
     if (!grown)
         return fin_error(FIN_ERR_MEMORY, "out of memory for a plot series");
     p->series = grown;
-    plot_series s = {type, NULL, n, NULL, NULL, NULL, NULL, pareto};
+    plot_series s = {type, NULL, n, NULL, NULL, NULL, NULL, NULL, pareto};
     int status = FIN_OK;
     if (label && label[0] && !(s.label = fin_strdup(label)))
         status = fin_error(FIN_ERR_MEMORY, "out of memory for a plot label");
@@ -168,6 +231,7 @@ static int add_series(fin_plot *p, int type, const char *label, size_t n, const 
     s.y = copy_array(y, n, &status);
     s.lo = copy_array(lo, n, &status);
     s.hi = copy_array(hi, n, &status);
+    s.point_labels = copy_texts(point_labels, n, &status);
     if (status != FIN_OK) {
         series_free(&s);
         return status;
@@ -180,13 +244,19 @@ static int add_series(fin_plot *p, int type, const char *label, size_t n, const 
 int fin_plot_add_line(fin_plot *plot, const char *label, size_t n, const double *x,
                       const double *y, const double *lo, const double *hi)
 {
-    return add_series(plot, SERIES_LINE, label, n, x, y, lo, hi, 0);
+    return add_series(plot, SERIES_LINE, label, n, x, y, lo, hi, NULL, 0);
 }
 
 int fin_plot_add_scatter(fin_plot *plot, const char *label, size_t n, const double *x,
                          const double *y, int mark_pareto)
 {
-    return add_series(plot, SERIES_SCATTER, label, n, x, y, NULL, NULL, mark_pareto != 0);
+    return add_series(plot, SERIES_SCATTER, label, n, x, y, NULL, NULL, NULL, mark_pareto != 0);
+}
+
+int fin_plot_add_scatter_labeled(fin_plot *plot, const char *label, size_t n, const double *x,
+                                 const double *y, const char *const *point_labels, int mark_pareto)
+{
+    return add_series(plot, SERIES_SCATTER, label, n, x, y, NULL, NULL, point_labels, mark_pareto != 0);
 }
 
 size_t fin_plot_pareto(size_t n, const double *x, const double *y, unsigned char *on_front)
@@ -309,6 +379,18 @@ static void auto_range(fin_plot *p, int axis)
         /* Keep 0 as the lower end for non-negative data that start near it. */
         lo = (lo >= 0.0 && lo - pad < 0.0) ? 0.0 : lo - pad;
         hi += pad;
+        /* Named ticks (categories): a third of their spacing free on either side. */
+        const plot_axis *a = &p->axis[axis];
+        if (a->n_ticks > 1) {
+            double tmin = INFINITY, tmax = -INFINITY;
+            for (int i = 0; i < a->n_ticks; ++i) {
+                tmin = fmin(tmin, a->tick_values[i]);
+                tmax = fmax(tmax, a->tick_values[i]);
+            }
+            double gap = (tmax - tmin) / (a->n_ticks - 1) / 3.0;
+            lo = fmin(lo, tmin - gap);
+            hi = fmax(hi, tmax + gap);
+        }
     }
     p->lo[axis] = lo;
     p->hi[axis] = hi;
@@ -320,19 +402,32 @@ static int ticks(const fin_plot *p, int axis, double *t, int max, int *minor_log
     double lo = p->lo[axis], hi = p->hi[axis];
     int n = 0;
     *minor_log = 0;
+    if (p->axis[axis].n_ticks > 0) {
+        for (int i = 0; i < p->axis[axis].n_ticks && n < max; ++i) {
+            double v = p->axis[axis].tick_values[i];
+            if (usable(p, axis, v) && v >= lo && v <= hi)
+                t[n++] = v;
+        }
+        return n;
+    }
     if (p->axis[axis].log_scale) {
+        /* Decades; with 2 and 5 between them over at most three decades; with every
+         * integer multiple over less than one; linear steps when even that gives
+         * fewer than three ticks (a narrow positive range). */
+        static const double mult[3][9] = {{1}, {1, 2, 5}, {1, 2, 3, 4, 5, 6, 7, 8, 9}};
+        static const int n_mult[3] = {1, 3, 9};
         int k0 = (int)floor(log10(lo)), k1 = (int)ceil(log10(hi));
-        int with_25 = (k1 - k0) <= 3;
-        *minor_log = with_25;
-        for (int k = k0; k <= k1 && n < max; ++k) {
-            static const double mult[3] = {1.0, 2.0, 5.0};
-            for (int m = 0; m < (with_25 ? 3 : 1) && n < max; ++m) {
-                double v = mult[m] * pow(10.0, k);
+        int level = (k1 - k0) > 3 ? 0 : (hi / lo >= 10.0 ? 1 : 2);
+        *minor_log = level > 0;
+        for (int k = k0; k <= k1 && n < max; ++k)
+            for (int m = 0; m < n_mult[level] && n < max; ++m) {
+                double v = mult[level][m] * pow(10.0, k);
                 if (v >= lo * (1 - 1e-9) && v <= hi * (1 + 1e-9))
                     t[n++] = v;
             }
-        }
-        return n;
+        if (n >= 3)
+            return n;
+        n = 0;
     }
     double raw = (hi - lo) / 6.0, mag = pow(10.0, floor(log10(raw)));
     double step = mag;
@@ -343,14 +438,22 @@ static int ticks(const fin_plot *p, int axis, double *t, int max, int *minor_log
     else if (raw > mag)
         step = 2 * mag;
     for (double v = ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step && n < max; v += step)
-        t[n++] = fabs(v) < 1e-12 * step ? 0.0 : v;
+        if (usable(p, axis, v))
+            t[n++] = fabs(v) < 1e-12 * step ? 0.0 : v;
     return n;
 }
 
-static void tick_label(double v, char *buf, size_t size)
+/* The label of tick value v: the axis's own label for it, else %g. */
+static void axis_tick_label(const fin_plot *p, int axis, double v, char *buf, size_t size)
 {
+    for (int i = 0; i < p->axis[axis].n_ticks; ++i)
+        if (p->axis[axis].tick_values[i] == v) {
+            snprintf(buf, size, "%s", p->axis[axis].tick_labels[i]);
+            return;
+        }
     snprintf(buf, size, "%g", v);
 }
+
 
 /* --- drawing ---------------------------------------------------------------- */
 
@@ -543,7 +646,7 @@ int fin_plot_render(fin_plot *plot, fin_image **out)
     char buf[64];
     int ylab_w = 0;
     for (int i = 0; i < nty; ++i) {
-        tick_label(ty[i], buf, sizeof buf);
+        axis_tick_label(p, 1, ty[i], buf, sizeof buf);
         FIN_TRY(fin_text_measure(font, fs, buf, &ext));
         ylab_w = ext.width > ylab_w ? ext.width : ylab_w;
     }
@@ -568,15 +671,18 @@ int fin_plot_render(fin_plot *plot, fin_image **out)
         int decade = !p->axis[0].log_scale || fabs(log10(tx[i]) - lround(log10(tx[i]))) < 1e-9;
         if (!decade && ntx > 9)
             continue; /* label only the decades when crowded */
-        tick_label(tx[i], buf, sizeof buf);
+        axis_tick_label(p, 0, tx[i], buf, sizeof buf);
         FIN_TRY(fin_text_measure(font, fs, buf, &ext));
-        FIN_TRY(text(img, font, fs, buf, x - ext.width / 2, p->bottom + (int)(8 * unit), BLACK, 0));
+        int lx = x - ext.width / 2; /* kept inside the image */
+        lx = lx + ext.width > p->width - 2 ? p->width - 2 - ext.width : lx;
+        lx = lx < 2 ? 2 : lx;
+        FIN_TRY(text(img, font, fs, buf, lx, p->bottom + (int)(8 * unit), BLACK, 0));
     }
     for (int i = 0; i < nty; ++i) {
         int y = (int)lround(py_of(p, ty[i]));
         fin_image_fill_rect(img, p->left, y, p->right - p->left, 1, GRID);
         fin_image_fill_rect(img, p->left - (int)(6 * unit), y, (int)(6 * unit), 1, BLACK);
-        tick_label(ty[i], buf, sizeof buf);
+        axis_tick_label(p, 1, ty[i], buf, sizeof buf);
         FIN_TRY(fin_text_measure(font, fs, buf, &ext));
         FIN_TRY(text(img, font, fs, buf, p->left - (int)(9 * unit) - ext.width, y - line_h / 2,
                      BLACK, 0));
@@ -603,9 +709,62 @@ int fin_plot_render(fin_plot *plot, fin_image **out)
                      (p->top + p->bottom - ext.width) / 2, BLACK, 1));
     }
     if (p->title) {
-        FIN_TRY(fin_text_measure(font, fs_title, p->title, &ext));
-        FIN_TRY(text(img, font, fs_title, p->title, (p->width - ext.width) / 2, (int)(10 * unit),
-                     BLACK, 0));
+        /* A title wider than the image is set smaller (down to 60 %) rather than cut. */
+        int size = fs_title;
+        FIN_TRY(fin_text_measure(font, size, p->title, &ext));
+        while (ext.width > p->width - (int)(16 * unit) && size > (fs_title * 3) / 5) {
+            --size;
+            FIN_TRY(fin_text_measure(font, size, p->title, &ext));
+        }
+        FIN_TRY(text(img, font, size, p->title, (p->width - ext.width) / 2, (int)(10 * unit), BLACK, 0));
+    }
+    /* Point labels (scatter series that have them): small text beside the point, at
+     * the first of eight places (right/left, above/below, then further out) that
+     * overlaps no label placed before; the first place inside the area when all
+     * overlap. */
+    int fs_point = (int)lround(12 * unit), n_boxes = 0;
+    int boxes[256][4]; /* x0 y0 x1 y1 of the labels drawn */
+    for (size_t s = 0; s < p->n_series; ++s) {
+        const plot_series *ser = &p->series[s];
+        if (!ser->point_labels)
+            continue;
+        for (size_t i = 0; i < ser->n; ++i) {
+            if (!ser->point_labels[i] || !usable(p, 0, ser->x[i]) || !usable(p, 1, ser->y[i]))
+                continue;
+            double qx = px_of(p, ser->x[i]), qy = py_of(p, ser->y[i]);
+            if (qx < p->left || qx > p->right || qy < p->top || qy > p->bottom)
+                continue;
+            FIN_TRY(fin_text_measure(font, fs_point, ser->point_labels[i], &ext));
+            int h = ext.ascent + ext.descent, lx = (int)lround(qx + 8 * unit), ly = (int)lround(qy - 4 * unit) - h;
+            int first = 1; /* lx, ly: right of and above the point until a place fits */
+            for (int place = 0; place < 8; ++place) {
+                int right = place % 2 == 0, above = (place / 2) % 2 == 0, far = place / 4;
+                int cx = right ? (int)lround(qx + 8 * unit) : (int)lround(qx - 8 * unit) - ext.width;
+                int cy = above ? (int)lround(qy - 4 * unit) - h - far * h : (int)lround(qy + 4 * unit) + far * h;
+                if (cx + ext.width > p->right - 2 || cx < p->left + 2 || cy < p->top + 2 ||
+                    cy + h > p->bottom - 2)
+                    continue;
+                int clash = 0;
+                for (int b = 0; b < n_boxes && !clash; ++b)
+                    clash = cx < boxes[b][2] && cx + ext.width > boxes[b][0] && cy < boxes[b][3] &&
+                            cy + h > boxes[b][1];
+                if (first || !clash) {
+                    lx = cx;
+                    ly = cy;
+                    first = 0;
+                }
+                if (!clash)
+                    break;
+            }
+            if (n_boxes < 256) {
+                boxes[n_boxes][0] = lx;
+                boxes[n_boxes][1] = ly;
+                boxes[n_boxes][2] = lx + ext.width;
+                boxes[n_boxes][3] = ly + h;
+                ++n_boxes;
+            }
+            FIN_TRY(text(img, font, fs_point, ser->point_labels[i], lx, ly, GREY, 0));
+        }
     }
     /* Legend, top right inside the plot area. */
     int entries = 0, legend_w = 0;
@@ -626,7 +785,36 @@ int fin_plot_render(fin_plot *plot, fin_image **out)
     if (entries > 0) {
         int pad = (int)(8 * unit), sample = (int)(28 * unit), row = line_h + (int)(4 * unit);
         int w = pad * 3 + sample + legend_w, h = pad * 2 + row * entries;
-        int x0 = p->right - w - (int)(8 * unit), y0 = p->top + (int)(8 * unit);
+        /* The corner of the plot area that hides the fewest data points (and bands). */
+        int best = 0, best_hidden = -1;
+        for (int corner = 0; corner < 4; ++corner) {
+            int cx = corner & 1 ? p->left + (int)(8 * unit) : p->right - w - (int)(8 * unit);
+            int cy = corner & 2 ? p->bottom - h - (int)(8 * unit) : p->top + (int)(8 * unit);
+            int hidden = 0;
+            for (size_t s = 0; s < p->n_series; ++s) {
+                const plot_series *ser = &p->series[s];
+                for (size_t i = 0; i < ser->n; ++i) {
+                    if (!usable(p, 0, ser->x[i]))
+                        continue;
+                    double qx = px_of(p, ser->x[i]);
+                    const double ys[3] = {ser->y[i], ser->lo ? ser->lo[i] : (double)NAN,
+                                           ser->hi ? ser->hi[i] : (double)NAN};
+                    for (int k = 0; k < 3; ++k) {
+                        if (!usable(p, 1, ys[k]))
+                            continue;
+                        double qy = py_of(p, ys[k]);
+                        hidden += qx >= cx - 10 * unit && qx <= cx + w + 10 * unit && qy >= cy - 10 * unit &&
+                                  qy <= cy + h + 10 * unit;
+                    }
+                }
+            }
+            if (best_hidden < 0 || hidden < best_hidden) {
+                best = corner;
+                best_hidden = hidden;
+            }
+        }
+        int x0 = best & 1 ? p->left + (int)(8 * unit) : p->right - w - (int)(8 * unit);
+        int y0 = best & 2 ? p->bottom - h - (int)(8 * unit) : p->top + (int)(8 * unit);
         fin_image_fill_rect(img, x0, y0, w, h, WHITE);
         fin_image_fill_rect(img, x0, y0, w, 1, GREY);
         fin_image_fill_rect(img, x0, y0 + h - 1, w, 1, GREY);

@@ -1,8 +1,9 @@
 /* plot.h: 2D plots into RGB images (no plotting library): line plots with an
  * interquartile band, scatter plots with a marked Pareto front, linear or
  * logarithmic axes with "nice" ticks (1-2-5 steps; decades on log axes), axis
- * labels, a title and a legend; lines, markers and text antialiased (text via
- * text.h).  Used by finesse-report for the study and error-vs-run-time figures.
+ * labels, a title (set smaller when it would not fit) and a legend (in the corner
+ * of the plot area that hides the fewest points), optional labels per point and
+ * fixed tick texts; lines, markers and text antialiased (text via text.h).  Used by finesse-report for the study and error-vs-run-time figures.
  *
  * Use: fin_plot_create, then fin_plot_set_* and fin_plot_add_* (the data are
  * copied), then fin_plot_render (or fin_plot_write_png); fin_plot_map gives the
@@ -46,6 +47,18 @@ int fin_plot_add_line(fin_plot *plot, const char *label, size_t n, const double 
  */
 int fin_plot_add_scatter(fin_plot *plot, const char *label, size_t n, const double *x,
                          const double *y, int mark_pareto);
+/**
+ * The same, with a text per point (@p point_labels: n texts, an entry may be NULL;
+ * copied) drawn small next to it, e.g. which variant of a study a run was.
+ */
+int fin_plot_add_scatter_labeled(fin_plot *plot, const char *label, size_t n, const double *x,
+                                 const double *y, const char *const *point_labels, int mark_pareto);
+/**
+ * Ticks of @p axis at the @p n values with their texts (copied; at most 64), e.g.
+ * the categories of a discrete study; n = 0 goes back to the automatic ticks.
+ */
+int fin_plot_set_ticks(fin_plot *plot, enum fin_plot_axis_id axis, size_t n, const double *values,
+                       const char *const *labels);
 /** Draw the plot into a new image (caller destroys it). */
 int fin_plot_render(fin_plot *plot, fin_image **out);
 /** Render and write an RGB PNG atomically. */

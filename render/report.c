@@ -4,12 +4,20 @@
  * wall_s, status, settings, study) and writes into OUT_DIR:
  *   report.csv          one row per run: case, status, the swept parameter, BLDM
  *                       median [q25, q75] overall and in the belly, strain error
- *                       (median |dE1|, fraction within 0.03), wall times (mm, s)
- *   error_vs_time.png   BLDM median against total wall time, one point per run,
- *                       one series per case, Pareto front (smaller both) marked
+ *                       (median |dE1|, fraction within 0.03), wall times (mm, s), the
+ *                       enforcement's augmentations and whether they converged
+ *   error_vs_time.png   BLDM median against the FINESSE run time (wall time of
+ *                       forward + enforce: what a user pays; the synthetic truth
+ *                       and target are left out; the chain's total when those are
+ *                       missing), one point per run (labelled with summary.study.label
+ *                       when a study gave one), one series per case, Pareto front
+ *                       (smaller both) marked; logarithmic axes when the values
+ *                       span more than a factor 10
  *   strain_vs_time.png  the same for the strain error median |dE1|
  *   study.png           with --param: BLDM median with its IQR band against the
- *                       parameter, one line per case (the paper's Figures 2-5)
+ *                       parameter, one line per case (the paper's Figures 2-5);
+ *                       logarithmic BLDM axis when the medians span more than a
+ *                       factor 10; --param-ticks names the values of a discrete study
  *   study_strain.png    with --param: strain error median against the parameter
  * Runs are grouped into series by summary.group (set by pipeline/study: the case a
  * variant came from), else by summary.case.  The parameter of a run is summary.study.<NAME> when present (what a study
@@ -35,7 +43,8 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: " PROGRAM " SUMMARY.json|RUN_DIR... -o OUT_DIR [--param NAME] [--param-label TEXT]\n"
-            "                      [--param-scale FACTOR] [--title TEXT] [--log-x] [-v] [-q] [-h]\n"
+            "                      [--param-scale FACTOR] [--param-ticks V=TEXT;...] [--title TEXT]\n"
+            "                      [--log-x] [-v] [-q] [-h]\n"
             "\n"
             "Gather the summary.json of many runs into OUT_DIR/report.csv and plots:\n"
             "error_vs_time.png and strain_vs_time.png (error against wall time, one point\n"
@@ -47,6 +56,7 @@ static void usage(FILE *f)
             "                   (e.g. enforce.penalty, mesh.element_size) in internal units\n"
             "  --param-label T  axis label of the parameter (default NAME)\n"
             "  --param-scale F  multiply the parameter by F for the plots (e.g. 1000: MPa->kPa)\n"
+            "  --param-ticks T  parameter ticks with names, e.g. \"0=whole;1=commissures omitted\"\n"
             "  --title TEXT     title prefix of the plots\n"
             "  --log-x          logarithmic parameter axis\n"
             "  -v, --verbose    more detail    -q, --quiet  errors only    -h, --help  this text\n"
@@ -54,17 +64,19 @@ static void usage(FILE *f)
 }
 
 typedef struct run_row {
-    char *path, *name, *kind, *status, *enforce, *reason;
+    char *path, *name, *kind, *status, *enforce, *reason, *label;
     double param;
     double bldm_med, bldm_q25, bldm_q75, belly_bldm_med;
     double err_med, err_within, belly_err_med;
     double wall_total, wall_forward, wall_enforce, wall_metrics;
+    double wall_finesse; /* forward + enforce, else the total (s) */
+    double augmentations, al_converged; /* enforcement outcome: count, 1/0 (NAN: none) */
 } run_row;
 
 typedef struct report_ctrl {
     const char **inputs;
     int n_inputs;
-    const char *out_dir, *param, *param_label, *title;
+    const char *out_dir, *param, *param_label, *param_ticks, *title;
     double param_scale;
     int log_x, verbosity;
 } report_ctrl;
@@ -91,6 +103,8 @@ static int parse_args(int argc, char **argv, report_ctrl *c)
             c->out_dir = argv[++i];
         } else if (!strcmp(a, "--param") && has) {
             c->param = argv[++i];
+        } else if (!strcmp(a, "--param-ticks") && has) {
+            c->param_ticks = argv[++i];
         } else if (!strcmp(a, "--param-label") && has) {
             c->param_label = argv[++i];
         } else if (!strcmp(a, "--title") && has) {
@@ -200,7 +214,10 @@ static int read_row(const char *input, const report_ctrl *c, run_row *row)
     row->status = str_of(root, "status", "?");
     row->enforce = str_of(root, "enforce", "?");
     row->reason = str_of(root, "reason", "");
-    if (!row->name || !row->kind || !row->status || !row->enforce || !row->reason) {
+    const json_t *study = json_object_get(root, "study");
+    const json_t *label = json_is_object(study) ? json_object_get(study, "label") : NULL;
+    row->label = fin_strdup(json_is_string(label) ? json_string_value(label) : "");
+    if (!row->name || !row->kind || !row->status || !row->enforce || !row->reason || !row->label) {
         status = fin_error(FIN_ERR_MEMORY, "out of memory reading %s", row->path);
         goto cleanup;
     }
@@ -216,6 +233,13 @@ static int read_row(const char *input, const report_ctrl *c, run_row *row)
     row->wall_forward = num_at(root, "wall_s.forward");
     row->wall_enforce = num_at(root, "wall_s.enforce");
     row->wall_metrics = num_at(root, "wall_s.bldm") + num_at(root, "wall_s.strain");
+    row->augmentations = num_at(root, "enforcement.augmentations");
+    const json_t *enf = json_object_get(root, "enforcement");
+    const json_t *conv = json_is_object(enf) ? json_object_get(enf, "al_converged") : NULL;
+    row->al_converged = json_is_boolean(conv) ? (json_is_true(conv) ? 1.0 : 0.0) : (double)NAN;
+    row->wall_finesse = isfinite(row->wall_forward)
+                            ? row->wall_forward + (isfinite(row->wall_enforce) ? row->wall_enforce : 0.0)
+                            : row->wall_total;
 cleanup:
     fin_free(path);
     json_decref(root);
@@ -230,6 +254,7 @@ static void row_free(run_row *r)
     fin_free(r->status);
     fin_free(r->enforce);
     fin_free(r->reason);
+    fin_free(r->label);
 }
 
 /* A CSV number: empty when not finite (no NaN in files). */
@@ -276,10 +301,10 @@ static int write_csv(const char *dir, const report_ctrl *c, const run_row *rows,
     if (!path)
         return fin_error(FIN_ERR_MEMORY, "out of memory for a file name");
     FIN_TRY(fin_atomic_open(path, &f));
-    fprintf(f.stream, "run,case,kind,status,enforce,param,bldm_median_mm,bldm_q25_mm,bldm_q75_mm,"
+    fprintf(f.stream, "run,case,kind,status,enforce,label,param,bldm_median_mm,bldm_q25_mm,bldm_q75_mm,"
                       "belly_bldm_median_mm,strain_error_median_abs,strain_within_0.03,"
                       "belly_strain_error_median_abs,wall_total_s,wall_forward_s,wall_enforce_s,"
-                      "wall_metrics_s,reason\n");
+                      "wall_metrics_s,wall_finesse_s,augmentations,al_converged,reason\n");
     for (int i = 0; i < n; ++i) {
         const run_row *r = &rows[i];
         csv_text(f.stream, r->path, 1);
@@ -287,9 +312,11 @@ static int write_csv(const char *dir, const report_ctrl *c, const run_row *rows,
         csv_text(f.stream, r->kind, 0);
         csv_text(f.stream, r->status, 0);
         csv_text(f.stream, r->enforce, 0);
-        const double v[] = {r->param,       r->bldm_med,   r->bldm_q25,       r->bldm_q75,
-                            r->belly_bldm_med, r->err_med, r->err_within,     r->belly_err_med,
-                            r->wall_total,  r->wall_forward, r->wall_enforce, r->wall_metrics};
+        csv_text(f.stream, r->label, 0);
+        const double v[] = {r->param,          r->bldm_med,     r->bldm_q25,     r->bldm_q75,
+                            r->belly_bldm_med, r->err_med,      r->err_within,   r->belly_err_med,
+                            r->wall_total,     r->wall_forward, r->wall_enforce, r->wall_metrics,
+                            r->wall_finesse,   r->augmentations, r->al_converged};
         for (size_t k = 0; k < sizeof v / sizeof v[0]; ++k)
             csv_num(f.stream, v[k]);
         csv_text(f.stream, r->reason, 0);
@@ -328,9 +355,10 @@ static int plot_vs_time(const char *dir, const report_ctrl *c, const run_row *ro
     int status = FIN_OK;
     fin_plot *plot = NULL;
     double *x = fin_malloc((size_t)n * sizeof *x), *y = fin_malloc((size_t)n * sizeof *y);
+    const char **labels = fin_calloc((size_t)n, sizeof *labels);
     char *path = join(dir, which == Y_BLDM ? "error_vs_time.png" : "strain_vs_time.png");
     char title[512];
-    if (!x || !y || !path) {
+    if (!x || !y || !labels || !path) {
         status = fin_error(FIN_ERR_MEMORY, "out of memory for a plot");
         goto cleanup;
     }
@@ -339,9 +367,22 @@ static int plot_vs_time(const char *dir, const report_ctrl *c, const run_row *ro
              c->title ? c->title : "", c->title ? ": " : "",
              which == Y_BLDM ? "BLDM median" : "strain error median |dE1|");
     FIN_TRY(fin_plot_set_title(plot, title));
-    FIN_TRY(fin_plot_set_axis(plot, FIN_PLOT_X, "wall time of the chain (s)", 1));
+    /* Logarithmic axes where the values span more than a factor 10. */
+    double span[2][2] = {{INFINITY, 0.0}, {INFINITY, 0.0}};
+    for (int i = 0; i < n; ++i) {
+        double v = which == Y_BLDM ? rows[i].bldm_med : rows[i].err_med;
+        if (strcmp(rows[i].status, "ok") || !(v > 0.0) || !isfinite(v) || !(rows[i].wall_finesse > 0.0))
+            continue;
+        span[0][0] = fmin(span[0][0], rows[i].wall_finesse);
+        span[0][1] = fmax(span[0][1], rows[i].wall_finesse);
+        span[1][0] = fmin(span[1][0], v);
+        span[1][1] = fmax(span[1][1], v);
+    }
+    FIN_TRY(fin_plot_set_axis(plot, FIN_PLOT_X, "FINESSE run time: forward + enforce, wall (s)",
+                              span[0][1] > 10.0 * span[0][0]));
     FIN_TRY(fin_plot_set_axis(plot, FIN_PLOT_Y,
-                              which == Y_BLDM ? "BLDM median (mm)" : "median |E1 - E1 truth|", 0));
+                              which == Y_BLDM ? "BLDM median (mm)" : "median |E1 - E1 truth|",
+                              span[1][1] > 10.0 * span[1][0]));
     int drawn = 0;
     for (int k = 0; k < n_names; ++k) {
         size_t m = 0;
@@ -349,15 +390,16 @@ static int plot_vs_time(const char *dir, const report_ctrl *c, const run_row *ro
             if (strcmp(rows[i].name, names[k]) || strcmp(rows[i].status, "ok"))
                 continue;
             double v = which == Y_BLDM ? rows[i].bldm_med : rows[i].err_med;
-            if (!isfinite(v) || !(rows[i].wall_total > 0.0))
+            if (!isfinite(v) || !(rows[i].wall_finesse > 0.0))
                 continue;
-            x[m] = rows[i].wall_total;
+            x[m] = rows[i].wall_finesse;
             y[m] = v;
+            labels[m] = rows[i].label[0] ? rows[i].label : NULL;
             ++m;
         }
         if (m == 0)
             continue;
-        FIN_TRY(fin_plot_add_scatter(plot, names[k], m, x, y, 1));
+        FIN_TRY(fin_plot_add_scatter_labeled(plot, names[k], m, x, y, labels, 1));
         drawn += (int)m;
     }
     if (drawn == 0) {
@@ -370,7 +412,32 @@ cleanup:
     fin_plot_destroy(&plot);
     fin_free(x);
     fin_free(y);
+    fin_free(labels);
     fin_free(path);
+    return status;
+}
+
+/* Named ticks "V=TEXT;V=TEXT..." of --param-ticks onto the x axis. */
+static int set_param_ticks(fin_plot *plot, const char *spec)
+{
+    int status = FIN_OK;
+    double values[64];
+    char *copy = fin_strdup(spec), *texts[64];
+    size_t n = 0;
+    if (!copy)
+        return fin_error(FIN_ERR_MEMORY, "out of memory for --param-ticks");
+    for (char *item = strtok(copy, ";"); item; item = strtok(NULL, ";")) {
+        char *eq = strchr(item, '='), *end = NULL;
+        if (eq)
+            *eq = 0;
+        if (n == 64 || !eq || (values[n] = strtod(item, &end), !end || end == item || *end) ||
+            !isfinite(values[n]))
+            FIN_TRY(fin_error(FIN_ERR_USAGE, "--param-ticks '%s': expected VALUE=TEXT;... (at most 64)", spec));
+        texts[n++] = eq + 1;
+    }
+    FIN_TRY(fin_plot_set_ticks(plot, FIN_PLOT_X, n, values, (const char *const *)texts));
+cleanup:
+    fin_free(copy);
     return status;
 }
 
@@ -396,8 +463,20 @@ static int plot_study(const char *dir, const report_ctrl *c, const run_row *rows
              which == Y_BLDM ? "BLDM median [IQR band]" : "strain error median |dE1|", label);
     FIN_TRY(fin_plot_set_title(plot, title));
     FIN_TRY(fin_plot_set_axis(plot, FIN_PLOT_X, label, c->log_x));
+    if (c->param_ticks)
+        FIN_TRY(set_param_ticks(plot, c->param_ticks));
+    /* Logarithmic value axis where the medians span more than a factor 10. */
+    double vmin = INFINITY, vmax = 0.0;
+    for (int i = 0; i < n; ++i) {
+        double v = which == Y_BLDM ? rows[i].bldm_med : rows[i].err_med;
+        if (!strcmp(rows[i].status, "ok") && isfinite(rows[i].param) && isfinite(v) && v > 0.0) {
+            vmin = fmin(vmin, v);
+            vmax = fmax(vmax, v);
+        }
+    }
     FIN_TRY(fin_plot_set_axis(plot, FIN_PLOT_Y,
-                              which == Y_BLDM ? "BLDM (mm)" : "median |E1 - E1 truth|", 0));
+                              which == Y_BLDM ? "BLDM median [IQR] (mm)" : "median |E1 - E1 truth|",
+                              vmax > 10.0 * vmin));
     int drawn = 0;
     for (int k = 0; k < n_names; ++k) {
         size_t m = 0;

@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """tests/pipeline/test_pipeline.py: the per-case chain (pipeline/case.mk), the summary,
-the nightly batch and finesse-report's CSV (issue 9).
+the nightly batch (failure reason, wall time, HTML page), a step time limit
+(pipeline/run-step --timeout), a study's shared forward runs (pipeline/study) and
+finesse-report's CSV (issue 9).
 
 Uses a tiny tc1 case (4 mm elements: ~40 nodes, a forward run well under 2 s) in a
 temporary folder.  The stage binaries are FINESSE_BIN (default bin/); make is told
@@ -147,6 +149,52 @@ def main():
         check(float(rows["tiny"]["bldm_median"]) == s["bldm"]["median"], "nightly BLDM differs from summary")
         md = open(os.path.join(runs, "nightly", "summary.md")).read()
         check("**failed**" in md and "e1.png" in md, "summary.md lacks the failure or the thumbnails")
+        check(br.get("wall_s", "") != "" and float(br["wall_s"]) >= 0.0, "nightly: no wall time for the failed case")
+        page = open(os.path.join(runs, "nightly", "summary.html")).read()
+        check('class="failed"' in page and "radius" in page and '<img src="' in page,
+              "summary.html lacks the failed row, its reason or the thumbnails")
+
+        # A step over its time limit is killed and fails with a "timed out" reason.
+        slow = os.path.join(tmp, "slow")
+        r = subprocess.run([os.path.join(ROOT, "pipeline", "run-step"), "--case-dir", slow, "--step", "nap",
+                            "--timeout", "0.5", "--", "sleep", "20"], capture_output=True, text=True)
+        fj = json.load(open(os.path.join(slow, "failed.json"))) if os.path.exists(os.path.join(slow, "failed.json")) else {}
+        check(r.returncode == 124 and "timed out" in fj.get("reason", "") and fj.get("wall_s", 99) < 10,
+              "run-step --timeout: exit %d, failed.json %s" % (r.returncode, fj))
+
+        # Two failed steps of one case are both in failed.json; a later success of one
+        # leaves the other.
+        rs = [os.path.join(ROOT, "pipeline", "run-step"), "--case-dir", slow, "--step"]
+        subprocess.run(rs + ["other", "--", "sh", "-c", "echo 'error: other broke'; exit 3"], capture_output=True)
+        fj = json.load(open(os.path.join(slow, "failed.json")))
+        check(fj.get("step") == "other" and [o.get("step") for o in fj.get("others", [])] == ["nap"],
+              "failed.json after two failures: %s" % fj)
+        subprocess.run(rs + ["other", "--", "true"], capture_output=True)
+        fj = json.load(open(os.path.join(slow, "failed.json")))
+        check(fj.get("step") == "nap" and "timed out" in fj.get("reason", "") and not fj.get("others"),
+              "failed.json after the second step succeeded: %s" % fj)
+
+        # A study shares the truth (and the FINESSE forward run) between variants that read
+        # the same settings for it: pressure changes the FINESSE forward run, not the truth.
+        if os.access(os.path.join(BIN, "finesse-enforce"), os.X_OK):
+            srun = os.path.join(tmp, "study")
+            r = subprocess.run([os.path.join(ROOT, "pipeline", "study"), "pressure", "--cases", case, "--runs", srun,
+                                "-j", "2", "--bin", BIN, "--build", BUILD, "--samples", "2"],
+                               capture_output=True, text=True, env=env)
+            check(r.returncode == 0, "study pressure failed:\n" + r.stdout[-1500:] + r.stderr[-1500:])
+            v = [os.path.join(srun, "study-pressure", "tiny-pressure-%d" % k) for k in range(2)]
+
+            def log_of(d, step):
+                path = os.path.join(d, "logs", step + ".log")
+                return open(path).read() if os.path.exists(path) else ""
+            check("copied from" in log_of(v[1], "forward_truth") and "copied from" not in log_of(v[0], "forward_truth"),
+                  "study: the truth of the second pressure sample was not shared")
+            check("copied from" not in log_of(v[1], "forward"), "study: forward runs at different pressures shared")
+            sums = [json.load(open(os.path.join(d, "summary.json"))) for d in v if os.path.exists(os.path.join(d, "summary.json"))]
+            check(len(sums) == 2 and all(x.get("study", {}).get("name") == "pressure" for x in sums) and
+                  sums[0]["settings"]["loads.pressure"] != sums[1]["settings"]["loads.pressure"],
+                  "study: summaries missing or without their sample")
+            check(os.path.exists(os.path.join(srun, "study-pressure", "report", "study.png")), "study: no study.png")
 
         # finesse-report CSV from hand-made summaries (expected values written here).
         rep = os.path.join(tmp, "rep")
@@ -158,7 +206,9 @@ def main():
                           "regions": {"belly": {"median": 0.1 * i}}},
                  "strain_error": {"median_abs": 0.01 * (i + 1), "within_0.03": 0.9 - 0.1 * i},
                  "wall_s": {"total": 10.0 * (i + 1), "forward": 2.0 * i, "bldm": 0.5, "strain": 0.25},
-                 "settings": {"material.c0": 0.05 * (i + 1)}}
+                 "settings": {"material.c0": 0.05 * (i + 1)}, "study": {"name": "c0", "label": "v%d" % i}}
+            if i == 3:
+                m["wall_s"]["enforce"] = 1.5
             p = os.path.join(rep, "s%d.json" % i)
             json.dump(m, open(p, "w"))
             made.append((p, m))
@@ -177,9 +227,16 @@ def main():
             check(abs(float(row["strain_within_0.03"]) - m["strain_error"]["within_0.03"]) < 1e-12, "within")
             check(abs(float(row["wall_total_s"]) - m["wall_s"]["total"]) < 1e-12, "wall total")
             check(abs(float(row["wall_metrics_s"]) - 0.75) < 1e-12, "wall metrics = bldm + strain")
-            check(row["wall_enforce_s"] == "", "a missing value is an empty field, not NaN")
+            check(row["wall_enforce_s"] == ("1.5" if m["wall_s"].get("enforce") else ""),
+                  "a missing value is an empty field, not NaN")
+            check(abs(float(row["wall_finesse_s"]) - m["wall_s"]["forward"] - m["wall_s"].get("enforce", 0.0)) < 1e-12,
+                  "wall_finesse_s is forward + enforce")
+            check(row["label"] == m["study"]["label"], "report label %r" % row["label"])
         for f in ("error_vs_time.png", "strain_vs_time.png", "study.png", "study_strain.png"):
             check(os.path.exists(os.path.join(rep, "out", f)), "report %s missing" % f)
+        r = subprocess.run([os.path.join(BIN, "finesse-report"), made[0][0], "-o", os.path.join(rep, "bad"),
+                            "--param", "material.c0", "--param-ticks", "0.05=low;high"], capture_output=True, text=True)
+        check(r.returncode != 0 and "--param-ticks" in r.stderr, "bad --param-ticks accepted: " + r.stderr)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     for f in failures:

@@ -1,7 +1,8 @@
 /* test_plot.c: render/plot.h basics: image size, axes drawn, data points at the
  * pixel the axis mapping predicts (computed here from the plot area and the range),
  * the IQR band drawn between its bounds, the Pareto front of a hand-made set, a
- * log axis, and bad arguments rejected.
+ * log axis, bad arguments rejected, named ticks (the axis range they imply), point
+ * labels drawn only where given, and a legend that moves off the data.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -137,5 +138,74 @@ static void test_plot_bad_arguments(void)
     fin_plot_destroy(&plot);
 }
 
+static void test_plot_named_ticks_and_labels(void)
+{
+    /* Named ticks 0, 1, 2 on a free x axis with data over [0, 2]: the axis gets a third
+     * of the tick spacing on either side, so the range is [-1/3, 7/3] and x = 0 lies at
+     * 1/8 of the area's width (closed form of the linear map). */
+    fin_plot *plot = NULL;
+    fin_image *img = NULL;
+    TEST_OK(fin_plot_create(800, 600, &plot));
+    const double tv[3] = {0, 1, 2};
+    const char *tl[3] = {"none", "commissures", "commissures + coaptation"};
+    TEST_OK(fin_plot_set_ticks(plot, FIN_PLOT_X, 3, tv, tl));
+    TEST_OK(fin_plot_set_range(plot, FIN_PLOT_Y, 0.0, 1.0));
+    const double x[3] = {0, 1, 2}, y[3] = {0.5, 0.5, 0.5};
+    const char *labels[3] = {"a", NULL, "c"};
+    TEST_OK(fin_plot_add_scatter_labeled(plot, "runs", 3, x, y, labels, 0));
+    TEST_OK(fin_plot_render(plot, &img));
+    int l, t, r, b;
+    TEST_OK(fin_plot_area(plot, &l, &t, &r, &b));
+    double px, py;
+    TEST_OK(fin_plot_map(plot, 0.0, 0.5, &px, &py));
+    TEST_CHECK(fabs(px - (l + (r - l) / 8.0)) < 1e-9, "x = 0 at %g, expected %g", px, l + (r - l) / 8.0);
+    /* A point label: grey text pixels (90 90 90 antialiased: dark, not blue) up to 40 px
+     * right of and above the labelled point; none beside the unlabelled one. */
+    int labelled = 0, unlabelled = 0;
+    double qx, qy;
+    TEST_OK(fin_plot_map(plot, 1.0, 0.5, &qx, &qy));
+    for (int dy = -30; dy <= -2; ++dy)
+        for (int dx = 6; dx <= 40; ++dx) {
+            const unsigned char *a = pixel(img, (int)px + dx, (int)py + dy);
+            const unsigned char *c = pixel(img, (int)qx + dx, (int)qy + dy);
+            labelled += abs(a[0] - a[2]) < 30 && a[0] < 200;
+            unlabelled += abs(c[0] - c[2]) < 30 && c[0] < 200;
+        }
+    TEST_CHECK(labelled > 5 && unlabelled == 0, "label pixels %d beside 'a', %d beside the unlabelled point",
+               labelled, unlabelled);
+    fin_image_destroy(&img);
+    fin_log_capture(1);
+    const char *bad[1] = {NULL};
+    TEST_CHECK(fin_plot_set_ticks(plot, FIN_PLOT_X, 1, tv, bad) == FIN_ERR_USAGE, "tick without a label accepted");
+    const double inf[1] = {INFINITY};
+    TEST_CHECK(fin_plot_set_ticks(plot, FIN_PLOT_X, 1, inf, tl) == FIN_ERR_USAGE, "infinite tick accepted");
+    fin_log_capture(0);
+    fin_clear_error();
+    fin_plot_destroy(&plot);
+}
+
+static void test_plot_legend_avoids_data(void)
+{
+    /* Points crowd the top-right corner (where the legend used to sit): the legend goes to
+     * another corner, so the marker colour stays visible at each of those points. */
+    fin_plot *plot = NULL;
+    fin_image *img = NULL;
+    TEST_OK(fin_plot_create(800, 600, &plot));
+    TEST_OK(fin_plot_set_range(plot, FIN_PLOT_X, 0.0, 10.0));
+    TEST_OK(fin_plot_set_range(plot, FIN_PLOT_Y, 0.0, 10.0));
+    const double x[4] = {9.0, 9.5, 8.5, 1.0}, y[4] = {9.5, 9.0, 9.0, 1.0};
+    TEST_OK(fin_plot_add_scatter(plot, "a series with a long legend text", 4, x, y, 0));
+    TEST_OK(fin_plot_render(plot, &img));
+    for (int i = 0; i < 3; ++i) {
+        double px, py;
+        TEST_OK(fin_plot_map(plot, x[i], y[i], &px, &py));
+        const unsigned char *c = pixel(img, (int)px, (int)py);
+        TEST_CHECK(colour_distance(c, 0, 114, 178) < 40, "point %d hidden: %d %d %d", i, c[0], c[1], c[2]);
+    }
+    fin_image_destroy(&img);
+    fin_plot_destroy(&plot);
+}
+
 TEST_MAIN(TEST(test_plot_scatter_pixels), TEST(test_plot_band_and_log), TEST(test_plot_pareto),
-          TEST(test_plot_bad_arguments))
+          TEST(test_plot_bad_arguments), TEST(test_plot_named_ticks_and_labels),
+          TEST(test_plot_legend_avoids_data))
