@@ -172,7 +172,11 @@ const fin_config_key fin_config_schema[] = {
     REAL("solver", "static_initial_step", NONE, "0.1", "(0,1]", "First load step of a static analysis, as a fraction of the full load."),
     REAL("solver", "static_min_step", NONE, "1e-6", "(0,1]", "Smallest load step of a static analysis; a step that fails at it ends the run."),
     REAL("solver", "static_max_step", NONE, "0.25", "(0,1]", "Largest load step of a static analysis."),
-    REAL("solver", "max_increment", LENGTH, "0 mm", NONNEGATIVE, "Largest nodal displacement change of one Newton update (scaled down beyond); 0: no cap."),
+    /* max_increment: the flat start of a thin membrane overshoots by orders of
+     * magnitude in its first Newton update (bending-only stiffness); a 1 mm cap
+     * (a tenth of a leaflet) took the 0.05 mm TC1 disc from a failure in step 1 to
+     * 1.1 s and the default disc from 2.9 s to 0.42 s (docs/readme/forward.md). */
+    REAL("solver", "max_increment", LENGTH, "1 mm", NONNEGATIVE, "Largest nodal displacement change of one Newton update (the update is scaled down beyond it; with contact at most the thickness); 0: no cap."),
 
     /* --- [contact]: leaflet-leaflet contact (issue 6). */
     BOOL("contact", "enabled", "no", "Frictionless contact between leaflets and of a leaflet with itself."),

@@ -358,8 +358,9 @@ void fin_setup_newton_settings(const fin_config *cfg, fin_newton_settings *s)
     s->max_increment = fin_config_real(cfg, "solver", "max_increment");
     if (fin_config_bool(cfg, "contact", "enabled")) {
         /* nodes must not tunnel through a leaflet in one update: cap it at h */
-        if (s->max_increment == 0.0)
-            s->max_increment = fin_config_real(cfg, "material", "thickness");
+        double h = fin_config_real(cfg, "material", "thickness");
+        if (s->max_increment == 0.0 || s->max_increment > h)
+            s->max_increment = h;
         if (fin_config_bool(cfg, "contact", "augmented")) {
             s->contact_augmentations = (int)fin_config_int(cfg, "contact", "max_augmentations");
             s->contact_al_tolerance = fin_config_real(cfg, "contact", "al_tolerance");
