@@ -133,6 +133,9 @@ static int febio_disc_material(int n, int m, int lee_sacks, double *apex, fin_ne
     model->pressure = 0.0133;
     FIN_TRY(fin_model_finalize(model));
     fin_newton_settings_default(&s);
+    /* finesse-forward's default cap on one update ([solver] max_increment 1 mm);
+     * FINESSE_DISC_NO_CAP=1 measures without it */
+    s.max_increment = getenv("FINESSE_DISC_NO_CAP") ? 0.0 : 1.0;
     FIN_TRY(fin_newton_solve(model, &s, r));
     size_t centre = (size_t)(n / 2) * (size_t)(n + 1) + (size_t)(n / 2);
     *apex = model->state[6 * centre + 2];
