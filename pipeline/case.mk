@@ -101,16 +101,20 @@ $$(PIPE_TARGET_$(1)): $(RUNS)/$(1)/truth.vtkhdf $$(PIPE_INI_$(1)) $(call pipe_bi
 	    $(BIN)/finesse-target $$< -o $$@ -q
 endif
 
-$(RUNS)/$(1)/forward.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) $(call pipe_bin,forward)
+# A synthetic case's FINESSE run waits for its truth: with [pipeline] finesse_chordae =
+# prescribed-free-edge, run-step hands the truth to finesse-forward/-enforce (--free-edge).
+$(RUNS)/$(1)/forward.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) $(call pipe_bin,forward) \
+    $$(if $$(PIPE_SYN_$(1)),$(RUNS)/$(1)/truth.vtkhdf)
 	@mkdir -p $$(@D)
 	$$(if $(Q),@echo "  FORWARD $$@")
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step forward --role finesse --config $$(PIPE_INI_$(1)) -- \
 	    $(BIN)/finesse-forward $$< -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
 
-$(RUNS)/$(1)/enforced.vtkhdf: $(RUNS)/$(1)/forward.vtkhdf $$(PIPE_TARGET_$(1)) $$(PIPE_INI_$(1)) $(call pipe_bin,enforce)
+$(RUNS)/$(1)/enforced.vtkhdf: $(RUNS)/$(1)/forward.vtkhdf $$(PIPE_TARGET_$(1)) $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) \
+    $(call pipe_bin,enforce)
 	$$(if $(Q),@echo "  ENFORCE $$@")
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step enforce --role finesse --config $$(PIPE_INI_$(1)) -- \
-	    $(ENFORCE_BIN) $$< $$(PIPE_TARGET_$(1)) -c $$(PIPE_INI_$(1)) -o $$@ -q
+	    $(ENFORCE_BIN) $$< $$(PIPE_TARGET_$(1)) -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
 
 $(RUNS)/$(1)/bldm.json: $$(PIPE_RES_$(1)) $$(PIPE_TARGET_$(1)) $(call pipe_bin,bldm)
 	$$(if $(Q),@echo "  BLDM    $$@")
