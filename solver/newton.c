@@ -15,7 +15,9 @@
  * energy for conservative loads): accept eta = 1 if s(1) <= 0 or
  * |s(1)| <= lstol |s(0)|; else regula falsi (Illinois) on [0, 1] for up to 8
  * evaluations; an evaluation that fails (inverted element, material out of
- * range, NaN) halves eta (up to 12 times).  Converged when all three hold
+ * range, NaN) halves eta (up to 12 times); an accepted eta below 1e-8 fails the
+ * attempt (the state would not change and the iteration would repeat), so the
+ * step is cut.  Converged when all three hold
  * (defaults in fin_newton_settings_default):
  *     ||eta du|| <= dtol max(||q - q_step_start||, 1e-3 ||q||),
  *     |eta du . R_k| <= etol |du_0 . R_0|,
@@ -394,6 +396,13 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 }
                 if (!ok)
                     break;
+                /* a step of almost nothing leaves the state, hence the next direction, as
+                 * it was: Newton would repeat the iteration (seen with eta ~ 1e-17 in an
+                 * enforcement from gaps of several mm); cut the step instead */
+                if (eta < 1e-8) {
+                    snprintf(reason, sizeof reason, "line search made no progress (eta %.3g)", eta);
+                    break;
+                }
                 have_tangent = evaluations == 1;
                 memcpy(q, trial, nd * sizeof *q);
                 memcpy(R, Rt, ne * sizeof *R);
