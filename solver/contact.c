@@ -47,6 +47,14 @@
  * never meets itself through its thickness, a fold's other arm, reached
  * only through the far bend, is not excluded).
  *
+ * Sandwiched nodes.  A slave keeps, per component, a second pair: the closest
+ * triangle whose face shares no node with the closest one's face and whose closest
+ * point lies on the other side of the slave (the two directions from the slave make
+ * an obtuse angle).  On one smooth sheet there is none; a node between two sheets of
+ * the same leaflet (a folded corner) is pushed by both, instead of by whichever is
+ * nearer at this update (a choice that flipped at every update between two faces
+ * 0.38337 and 0.38340 mm away on TC2 and made Newton cycle).
+ *
  * Broad phase: an AABB tree over the triangles (median split of the
  * centroids along the longest axis, <= 4 triangles per leaf), refit at every
  * update and rebuilt at every accept; a node queries the box x_s +- radius.
@@ -117,6 +125,13 @@ struct fin_contact {
     double radius;
     fin_contact_stats stats;
 };
+
+/* Slots per node: two per connected component (the closest triangle, and the
+ * closest one on the other side of the node; see "Sandwiched nodes"). */
+static size_t slot_stride(const fin_contact *ct)
+{
+    return 2 * (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+}
 
 /* ---- small helpers ---------------------------------------------------- */
 
@@ -875,7 +890,7 @@ int fin_contact_create(size_t n_nodes, const double *X, size_t n_faces, const in
     ct->tree = fin_malloc((2 * ct->n_tris + 1) * sizeof *ct->tree);
     ct->order = fin_malloc((ct->n_tris + 1) * sizeof *ct->order);
     ct->tri_box_lohi = fin_malloc((6 * ct->n_tris + 1) * sizeof *ct->tri_box_lohi);
-    size_t n_slots = n_nodes * (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t n_slots = n_nodes * slot_stride(ct);
     ct->slots = fin_calloc(n_slots + 1, sizeof *ct->slots);
     if (!ct->tree || !ct->order || !ct->slots || !ct->tri_box_lohi) {
         status = fin_error(FIN_ERR_MEMORY, "contact: out of memory");
@@ -968,8 +983,16 @@ static void slot_evaluate(const fin_contact *ct, size_t s, int64_t t, slot *sl)
     sl->active = sl->force > 0.0;
 }
 
+/* The second search of a slave (first != NULL): only triangles whose face shares no
+ * node with the face of its component's closest triangle first[c] and whose closest
+ * point lies on the other side of the slave from that one's (first_point). */
+typedef struct second_search {
+    const int64_t *first;      /* per component: the closest triangle, -1 none */
+    const double *first_point; /* per component: its closest point */
+} second_search;
+
 static void visit_triangle(const fin_contact *ct, size_t s, int64_t t, double r2, double *best_d2,
-                           int64_t *best_t)
+                           int64_t *best_t, const second_search *second)
 {
     int64_t f = ct->tri_face[t];
     const int64_t *tv = ct->tri + 3 * t;
@@ -992,12 +1015,57 @@ static void visit_triangle(const fin_contact *ct, size_t s, int64_t t, double r2
     fin_geom_cross(e1, e2, m);
     if (!(fin_geom_dot(m, m) > 0.0))
         return; /* degenerate triangle: no contact */
+    if (second && (second->first[c] < 0 || faces_share_node(ct, f, ct->tri_face[second->first[c]])))
+        return;
     closest_feature(x + 3 * s, x + 3 * tv[0], x + 3 * tv[1], x + 3 * tv[2], &cl);
     if (cl.distance2 > r2)
         return;
+    if (second) {
+        const double *q = second->first_point + 3 * c;
+        double a1[3], a2[3];
+        sub3(cl.point, p, a2);
+        sub3(q, p, a1);
+        if (!(fin_geom_dot(a1, a2) < 0.0))
+            return; /* same side as the closest one: the same sheet, or beyond it */
+    }
     if (cl.distance2 < best_d2[c] || (cl.distance2 == best_d2[c] && t < best_t[c])) {
         best_d2[c] = cl.distance2;
         best_t[c] = t;
+    }
+}
+
+/* All triangles within sqrt(r2) of slave s: the closest per component into bd/bt
+ * (or, with @p second, the closest on the other side). */
+static void search_slave(const fin_contact *ct, size_t s, double r2, double *bd, int64_t *bt,
+                         const second_search *second)
+{
+    const double *p = ct->x + 3 * s;
+    if (ct->settings.broad_phase == FIN_CONTACT_BROAD_BRUTE) {
+        for (size_t t = 0; t < ct->n_tris; t++)
+            visit_triangle(ct, s, (int64_t)t, r2, bd, bt, second);
+        return;
+    }
+    if (ct->n_tree <= 0)
+        return;
+    int32_t stack[STACK_DEPTH];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const tree_node *node = &ct->tree[stack[--top]];
+        double box2 = 0.0;
+        for (int k = 0; k < 3; k++) {
+            double d = p[k] < node->lo[k] ? node->lo[k] - p[k] : (p[k] > node->hi[k] ? p[k] - node->hi[k] : 0.0);
+            box2 += d * d;
+        }
+        if (box2 > r2)
+            continue;
+        if (node->left < 0) {
+            for (int32_t i = node->start; i < node->start + node->count; i++)
+                visit_triangle(ct, s, ct->order[i], r2, bd, bt, second);
+        } else if (top + 2 <= STACK_DEPTH) {
+            stack[top++] = node->left;
+            stack[top++] = node->right;
+        }
     }
 }
 
@@ -1017,7 +1085,11 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
     int threads = ct->settings.threads > 0 ? ct->settings.threads : omp_get_max_threads();
     double *best_d2 = fin_malloc((size_t)threads * nc * sizeof *best_d2);
     int64_t *best_t = fin_malloc((size_t)threads * nc * sizeof *best_t);
-    if (!best_d2 || !best_t) {
+    double *second_d2 = fin_malloc((size_t)threads * nc * sizeof *second_d2);
+    int64_t *second_t = fin_malloc((size_t)threads * nc * sizeof *second_t);
+    int64_t *first_t = fin_malloc((size_t)threads * nc * sizeof *first_t);
+    double *first_point = fin_malloc((size_t)threads * 3 * nc * sizeof *first_point);
+    if (!best_d2 || !best_t || !second_d2 || !second_t || !first_t || !first_point) {
         status = fin_error(FIN_ERR_MEMORY, "contact: out of memory");
         goto cleanup;
     }
@@ -1026,43 +1098,48 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
 #pragma omp parallel for num_threads(threads) schedule(dynamic, 64) if (n >= 512)
     for (size_t s = 0; s < n; s++) {
         int tid = omp_get_thread_num();
-        double *bd = best_d2 + (size_t)tid * nc;
-        int64_t *bt = best_t + (size_t)tid * nc;
+        double *bd = best_d2 + (size_t)tid * nc, *bd2 = second_d2 + (size_t)tid * nc;
+        int64_t *bt = best_t + (size_t)tid * nc, *sec = second_t + (size_t)tid * nc;
+        int64_t *bt2 = first_t + (size_t)tid * nc;
+        double *fp = first_point + (size_t)tid * 3 * nc;
         for (size_t c = 0; c < nc; c++) {
             bd[c] = INFINITY;
-            bt[c] = -1;
+            bt[c] = sec[c] = -1;
         }
         if (ct->nf_start[s + 1] > ct->nf_start[s]) {
-            const double *p = ct->x + 3 * s;
-            if (ct->settings.broad_phase == FIN_CONTACT_BROAD_BRUTE) {
-                for (size_t t = 0; t < ct->n_tris; t++)
-                    visit_triangle(ct, s, (int64_t)t, r2, bd, bt);
-            } else if (ct->n_tree > 0) {
-                int32_t stack[STACK_DEPTH];
-                int top = 0;
-                stack[top++] = 0;
-                while (top > 0) {
-                    const tree_node *node = &ct->tree[stack[--top]];
-                    double box2 = 0.0;
-                    for (int k = 0; k < 3; k++) {
-                        double d = p[k] < node->lo[k] ? node->lo[k] - p[k]
-                                                      : (p[k] > node->hi[k] ? p[k] - node->hi[k] : 0.0);
-                        box2 += d * d;
-                    }
-                    if (box2 > r2)
-                        continue;
-                    if (node->left < 0) {
-                        for (int32_t i = node->start; i < node->start + node->count; i++)
-                            visit_triangle(ct, s, ct->order[i], r2, bd, bt);
-                    } else if (top + 2 <= STACK_DEPTH) {
-                        stack[top++] = node->left;
-                        stack[top++] = node->right;
-                    }
+            search_slave(ct, s, r2, bd, bt, NULL);
+            /* sandwiched nodes: the closest triangle on the other side, per component */
+            int any = 0;
+            for (size_t c = 0; c < nc; c++) {
+                bt2[c] = bt[c];
+                bd2[c] = INFINITY;
+                if (bt[c] >= 0) {
+                    const int64_t *tv = ct->tri + 3 * bt[c];
+                    closest cl;
+                    closest_feature(ct->x + 3 * s, ct->x + 3 * tv[0], ct->x + 3 * tv[1], ct->x + 3 * tv[2], &cl);
+                    memcpy(fp + 3 * c, cl.point, sizeof cl.point);
+                    any = 1;
                 }
             }
+            if (any) {
+                second_search second = {bt2, fp};
+                search_slave(ct, s, r2, bd2, sec, &second);
+            }
         }
+        const size_t stride = 2 * nc;
         for (size_t c = 0; c < nc; c++) {
-            slot *sl = &ct->slots[s * nc + c];
+            /* the second pair of the component: a sandwiched node's other sheet */
+            slot *s2 = &ct->slots[s * stride + 2 * c + 1];
+            s2->prev_active = s2->active;
+            if (sec[c] >= 0)
+                slot_evaluate(ct, s, sec[c], s2);
+            else {
+                s2->tri = s2->face = -1;
+                s2->active = 0;
+                s2->force = 0.0;
+                s2->lambda = 0.0;
+            }
+            slot *sl = &ct->slots[s * stride + 2 * c];
             sl->prev_active = sl->active;
             if (bt[c] < 0 && sl->face_rec >= 0) {
                 /* nothing within the radius: a node that went through its
@@ -1103,8 +1180,8 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
         st->contact_area = 0.0;
         for (size_t s = 0; s < n; s++) {
             int any = 0;
-            for (size_t c = 0; c < nc; c++) {
-                const slot *sl = &ct->slots[s * nc + c];
+            for (size_t c = 0; c < 2 * nc; c++) {
+                const slot *sl = &ct->slots[s * 2 * nc + c];
                 if (sl->tri >= 0) {
                     st->candidates++;
                     st->min_gap = fmin(st->min_gap, sl->gap);
@@ -1124,6 +1201,10 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
 cleanup:
     fin_free(best_d2);
     fin_free(best_t);
+    fin_free(second_d2);
+    fin_free(second_t);
+    fin_free(first_t);
+    fin_free(first_point);
     ct->stats.seconds_search += omp_get_wtime() - t0;
     return status;
 }
@@ -1137,7 +1218,7 @@ int fin_contact_assemble(fin_contact *ct, double *f, double *energy,
 {
     double t0 = omp_get_wtime();
     int status = FIN_OK;
-    size_t n = ct->n_nodes, nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t n = ct->n_nodes, nc = slot_stride(ct);
     const double w = 0.5;
     double total = 0.0;
     for (size_t k = 0; k < n * nc && ct->have_x; k++) {
@@ -1207,7 +1288,7 @@ int fin_contact_assemble(fin_contact *ct, double *f, double *energy,
 
 void fin_contact_pairs(const fin_contact *ct, int which, size_t *n_pairs, fin_contact_pair *pairs)
 {
-    size_t nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1), count = 0;
+    size_t nc = slot_stride(ct), count = 0;
     for (size_t k = 0; k < ct->n_nodes * nc; k++) {
         const slot *sl = &ct->slots[k];
         if (sl->tri < 0 || (which == FIN_CONTACT_ACTIVE && !sl->active))
@@ -1240,7 +1321,7 @@ int fin_contact_pattern_changed(const fin_contact *ct)
 {
     if (!ct->marked)
         return 1;
-    size_t nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t nc = slot_stride(ct);
     for (size_t k = 0; k < ct->n_nodes * nc; k++)
         if (ct->slots[k].active && ct->slots[k].face != ct->slots[k].face_mark)
             return 1;
@@ -1249,7 +1330,7 @@ int fin_contact_pattern_changed(const fin_contact *ct)
 
 int fin_contact_pattern_mark(fin_contact *ct)
 {
-    size_t nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t nc = slot_stride(ct);
     for (size_t k = 0; k < ct->n_nodes * nc; k++)
         ct->slots[k].face_mark = ct->slots[k].face;
     ct->marked = 1;
@@ -1258,7 +1339,7 @@ int fin_contact_pattern_mark(fin_contact *ct)
 
 static void record_sides(fin_contact *ct)
 {
-    size_t nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t nc = slot_stride(ct);
     for (size_t k = 0; k < ct->n_nodes * nc; k++) {
         slot *sl = &ct->slots[k];
         sl->face_rec = sl->face;
@@ -1269,7 +1350,7 @@ static void record_sides(fin_contact *ct)
 
 void fin_contact_augment(fin_contact *ct, double *max_change)
 {
-    size_t nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t nc = slot_stride(ct);
     double change = 0.0, largest = 0.0;
     for (size_t k = 0; k < ct->n_nodes * nc; k++) {
         slot *sl = &ct->slots[k];
@@ -1295,7 +1376,7 @@ int fin_contact_accept(fin_contact *ct)
 
 void fin_contact_gap_field(const fin_contact *ct, double *gap, double *pressure)
 {
-    size_t nc = (size_t)(ct->n_comp > 0 ? ct->n_comp : 1);
+    size_t nc = slot_stride(ct);
     for (size_t s = 0; s < ct->n_nodes; s++) {
         double g = ct->radius, pr = 0.0;
         for (size_t c = 0; c < nc; c++) {
