@@ -47,6 +47,15 @@
  * never meets itself through its thickness, a fold's other arm, reached
  * only through the far bend, is not excluded).
  *
+ * Face hysteresis.  On the concave side of a faceted sheet a node projects into
+ * two neighbouring triangles at once and the nearer one changes across their
+ * bisector (the distance has a kink there): a slot keeps the triangle of the last
+ * update while the node still projects into its interior and it shares a node with
+ * the nearest (on TC2 the second pair of a corner node flipped between two such
+ * faces at every update).  The choice then depends on the previous update as well
+ * as the state; within a converging Newton sequence it is fixed, so residual and
+ * tangent stay consistent (the finite-difference tests hold).
+ *
  * Sandwiched nodes.  A slave keeps, per component, a second pair: the closest
  * triangle whose face shares no node with the closest one's face and whose closest
  * point lies on the other side of the slave (the two directions from the slave make
@@ -991,6 +1000,39 @@ typedef struct second_search {
     const double *first_point; /* per component: its closest point */
 } second_search;
 
+static int tris_share_node(const fin_contact *ct, int64_t a, int64_t b)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (ct->tri[3 * a + i] == ct->tri[3 * b + j])
+                return 1;
+    return 0;
+}
+
+/* Face hysteresis: the triangle @p previous of the last update instead of the
+ * closest @p best when they share a node and slave s still projects into the
+ * interior of @p previous within the radius (see the header); -1 keeps @p best. */
+static int64_t keep_previous(const fin_contact *ct, size_t s, int64_t previous, int64_t best, double r2,
+                             const double *other_side)
+{
+    if (previous < 0 || best < 0 || previous == best || !tris_share_node(ct, previous, best) ||
+        excluded(ct, s, ct->tri_face[previous]))
+        return best;
+    const int64_t *tv = ct->tri + 3 * previous;
+    closest cl;
+    closest_feature(ct->x + 3 * s, ct->x + 3 * tv[0], ct->x + 3 * tv[1], ct->x + 3 * tv[2], &cl);
+    if (cl.feature != FEATURE_FACE || cl.distance2 > r2)
+        return best;
+    if (other_side) {
+        double a1[3], a2[3];
+        sub3(cl.point, ct->x + 3 * s, a2);
+        sub3(other_side, ct->x + 3 * s, a1);
+        if (!(fin_geom_dot(a1, a2) < 0.0))
+            return best;
+    }
+    return previous;
+}
+
 static void visit_triangle(const fin_contact *ct, size_t s, int64_t t, double r2, double *best_d2,
                            int64_t *best_t, const second_search *second)
 {
@@ -1132,6 +1174,8 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
             slot *s2 = &ct->slots[s * stride + 2 * c + 1];
             s2->prev_active = s2->active;
             if (sec[c] >= 0)
+                sec[c] = keep_previous(ct, s, s2->tri, sec[c], r2, fp + 3 * c);
+            if (sec[c] >= 0)
                 slot_evaluate(ct, s, sec[c], s2);
             else {
                 s2->tri = s2->face = -1;
@@ -1141,6 +1185,7 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
             }
             slot *sl = &ct->slots[s * stride + 2 * c];
             sl->prev_active = sl->active;
+            bt[c] = keep_previous(ct, s, sl->tri, bt[c], r2, NULL);
             if (bt[c] < 0 && sl->face_rec >= 0) {
                 /* nothing within the radius: a node that went through its
                  * recorded face and beyond the radius is still pushed back */
