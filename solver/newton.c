@@ -22,8 +22,10 @@
  *     ||eta du|| <= dtol max(||q - q_step_start||, 1e-3 ||q||),
  *     |eta du . R_k| <= etol |du_0 . R_0|,
  *     ||R_{k+1}|| <= rtol max(||R_0||, 1e-3 R_ref)
- * (R_0, e_0 = |du_0 . R_0|: first iteration of the step; R_ref, e_ref: the
- * largest of those so far, with e_0 floored at 1e-6 e_ref, so that a small
+ * (R_0, e_0 = |du_0 . R_0|: first iteration of the step; R_ref: the largest R_0
+ * of the accepted steps, and max(R_0, 1e-3 R_ref) is capped at 1e3 R_ref so that
+ * a wild predictor cannot make a huge residual pass; e_ref: the largest e_0 so
+ * far, with e_0 floored at 1e-6 e_ref, so that a small
  * step cut far down is not asked to go below the round-off of the internal
  * forces), or ||R_{k+1}|| <= 1e-10 sqrt(sum_e |f_int,e|^2), the round-off
  * floor of the assembled residual (nearly incompressible thin shells carry
@@ -189,7 +191,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
     long assemblies_before = m->assemblies;
     size_t cap_steps = 0, cap_iterations = 0;
     int unsym = fin_model_unsymmetric(m);
-    double R_ref = 0.0, e_ref = 0.0;
+    double R_ref = 0.0, e_ref = 0.0, R_step = 0.0;
     int extrapolate = s->extrapolate;
     if (extrapolate < 0) { /* auto: when some constrained dof moves */
         extrapolate = 0;
@@ -288,7 +290,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 }
                 if (iteration == first) {
                     R0 = norm2(ne, R);
-                    R_ref = fmax(R_ref, R0);
+                    R_step = R0;
                     if (!isfinite(R0)) {
                         snprintf(reason, sizeof reason, "residual is not finite");
                         break;
@@ -458,12 +460,18 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 }
                 /* at the round-off floor of the residual the energy norm is round-off too */
                 int at_floor = rnorm <= 1e-10 * info.force_scale;
-                int residual_ok = at_floor || rnorm <= s->residual_tolerance * fmax(R0, 1e-3 * R_ref);
+                /* the step's reference residual: its first, but at most 1e3 times the largest
+                 * first residual of the accepted steps (a wild predictor, e.g. a nearly inverted
+                 * element, must not make a huge residual "relatively" small) */
+                double R_scale = fmax(R0, 1e-3 * R_ref);
+                if (R_ref > 0.0)
+                    R_scale = fmin(R_scale, 1e3 * R_ref);
+                int residual_ok = at_floor || rnorm <= s->residual_tolerance * R_scale;
                 /* round-off floor: the residual stopped falling while the update
                  * and the energy are already converged */
                 int floor_reached = iteration > first && rnorm >= 0.5 * r_previous &&
                                     enorm <= 1e-3 * s->energy_tolerance * fmax(e0, 1e-6 * e_ref) &&
-                                    rnorm <= (m->contact ? 1e-3 : 1e-4) * fmax(R0, 1e-3 * R_ref);
+                                    rnorm <= (m->contact ? 1e-3 : 1e-4) * R_scale;
                 r_previous = rnorm;
                 if (dnorm <= s->displacement_tolerance * fmax(total, 1e-3 * qnorm) &&
                     (at_floor || enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref)) &&
@@ -555,6 +563,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             dt *= s->cut;
         }
         /* accepted */
+        R_ref = fmax(R_ref, R_step);
         if (integrator)
             fin_integrator_accept(integrator, m, q, Rs);
         memcpy(previous, start, nd * sizeof *previous);
