@@ -334,5 +334,37 @@ static void test_forward_prescribed_free_edge(void)
     fin_mesh_destroy(&result);
 }
 
-TEST_MAIN(TEST(test_forward_prescribed_free_edge), TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
+/* Flat start of a thin membrane (issue 5, stability): the 12 mm disc at
+ * h = 0.05 mm (R/h = 240, Lee-Sacks defaults, 13.3 kPa) converges through the
+ * stage with its default update cap ([solver] max_increment 1 mm; without it
+ * the first update overshoots and step 1 fails: docs/readme/forward.md), and
+ * the cap only changes the path: a 0.5 mm cap ends at the same apex (relative
+ * 1e-4, the Newton tolerances). */
+static void test_forward_thin_flat_start(void)
+{
+    const char *dir = test_tmp_dir();
+    char mesh_path[512], ini[512], out1[512], out2[512], log[8192];
+    TEST_OK(write_disc(dir, mesh_path, sizeof mesh_path));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    snprintf(out1, sizeof out1, "%s/cap1.vtkhdf", dir);
+    snprintf(out2, sizeof out2, "%s/cap05.vtkhdf", dir);
+    write_text(ini, "[material]\nthickness = 0.05 mm\n[loads]\npressure = 13.3 kPa\n[solver]\nanalysis = static\n");
+    int rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s -q", test_bin_dir(), mesh_path, ini, out1);
+    TEST_CHECK(rc == 0, "thin flat start with the default cap: exit %d: %s", rc, log);
+    rc = test_run(log, sizeof log, "%s/finesse-forward %s -c %s -o %s -q --set 'solver.max_increment=0.5 mm'",
+                  test_bin_dir(), mesh_path, ini, out2);
+    TEST_CHECK(rc == 0, "thin flat start with a 0.5 mm cap: exit %d: %s", rc, log);
+    fin_mesh *a = NULL, *b = NULL;
+    TEST_OK(fin_mesh_read(out1, &a));
+    TEST_OK(fin_mesh_read(out2, &b));
+    size_t centre = 4 * 9 + 4;
+    double w1 = fin_mesh_point_array(a, "displacement")->reals[3 * centre + 2];
+    double w2 = fin_mesh_point_array(b, "displacement")->reals[3 * centre + 2];
+    TEST_CHECK(w1 < -1.0 && isfinite(w1), "the thin disc inflates downward (apex %g mm)", w1);
+    TEST_CLOSE(w2, w1, 0, 1e-4, "the cap changes the path, not the equilibrium");
+    fin_mesh_destroy(&a);
+    fin_mesh_destroy(&b);
+}
+
+TEST_MAIN(TEST(test_forward_thin_flat_start), TEST(test_forward_prescribed_free_edge), TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
           TEST(test_cef_distribution))
