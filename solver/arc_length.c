@@ -301,18 +301,9 @@ int fin_arc_length_solve(fin_model *m, const fin_newton_settings *s, fin_newton_
         double dl_step = L - lambda;
         lambda = final ? 1.0 : L;
         step++;
-        if (result->n_steps == cap_steps) {
-            size_t nc = cap_steps ? 2 * cap_steps : 32;
-            fin_step_record *g = fin_realloc_array(result->steps, nc, sizeof *g);
-            if (!g) {
-                status = fin_error(FIN_ERR_MEMORY, "arc length: out of memory");
-                goto cleanup;
-            }
-            result->steps = g;
-            cap_steps = nc;
-        }
-        result->steps[result->n_steps++] = (fin_step_record){
-            lambda, dl_step, iteration, cuts, rnorm, 0.0, dnorm, omp_get_wtime() - step_begin, 0.0, 0.0};
+        fin_step_record record = {lambda, dl_step, iteration, cuts, rnorm, 0.0, dnorm,
+                                  omp_get_wtime() - step_begin, 0.0, 0.0};
+        FIN_TRY(fin_newton_record_step(result, &cap_steps, &record));
         fin_progress("arc step %d: load factor %.5g (%+.3g), arc %.3g mm, %d iterations", step, lambda, dl_step,
                      ds, iteration);
         if (s->on_step) {

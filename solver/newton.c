@@ -110,6 +110,20 @@ void fin_newton_result_free(fin_newton_result *r)
     r->n_steps = r->n_iterations_recorded = 0;
 }
 
+int fin_newton_record_step(fin_newton_result *r, size_t *capacity, const fin_step_record *record)
+{
+    if (r->n_steps == *capacity) {
+        size_t nc = *capacity ? 2 * *capacity : 32;
+        fin_step_record *g = fin_realloc_array(r->steps, nc, sizeof *g);
+        if (!g)
+            return fin_error(FIN_ERR_MEMORY, "newton: out of memory (step records)");
+        r->steps = g;
+        *capacity = nc;
+    }
+    r->steps[r->n_steps++] = *record;
+    return FIN_OK;
+}
+
 static double norm2(size_t n, const double *v)
 {
     double s = 0.0;
@@ -573,19 +587,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         memcpy(m->state, q, nd * sizeof *q);
         t = t_new;
         step++;
-        if (result->n_steps == cap_steps) {
-            size_t nc = cap_steps ? 2 * cap_steps : 32;
-            fin_step_record *g = fin_realloc_array(result->steps, nc, sizeof *g);
-            if (!g) {
-                status = fin_error(FIN_ERR_MEMORY, "newton: out of memory");
-                goto cleanup;
-            }
-            result->steps = g;
-            cap_steps = nc;
-        }
-        result->steps[result->n_steps++] = (fin_step_record){
-            t, dt, iteration, cuts, rnorm, enorm, dnorm, omp_get_wtime() - step_begin,
-            integrator ? stored_energy : 0.0, integrator ? fin_integrator_kinetic_energy(integrator) : 0.0};
+        fin_step_record record = {t, dt, iteration, cuts, rnorm, enorm, dnorm, omp_get_wtime() - step_begin,
+                                  integrator ? stored_energy : 0.0,
+                                  integrator ? fin_integrator_kinetic_energy(integrator) : 0.0};
+        FIN_TRY(fin_newton_record_step(result, &cap_steps, &record));
         fin_progress("step %d: t %.4g dt %.3g, %d iterations, |R| %.2e", step, t, dt, iteration,
                      rnorm);
         if (s->on_step) {
