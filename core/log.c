@@ -4,6 +4,8 @@
  */
 #include "log.h"
 
+#include <limits.h>
+#include <malloc.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -126,6 +128,12 @@ void fin_alloc_fail_after(long n, int persistent)
 {
     alloc_persistent = persistent;
     __atomic_store_n(&alloc_countdown, n, __ATOMIC_RELAXED);
+}
+
+int fin_alloc_keep_freed_memory(size_t largest)
+{
+    int threshold = largest > (size_t)INT_MAX ? INT_MAX : (int)largest;
+    return mallopt(M_MMAP_THRESHOLD, threshold) && mallopt(M_TRIM_THRESHOLD, threshold);
 }
 
 long fin_alloc_live_blocks(void) { return __atomic_load_n(&alloc_live, __ATOMIC_RELAXED); }

@@ -110,6 +110,15 @@ char *fin_strdup(const char *text);
  * one fails); persistent = 1 makes every later one fail too. n < 0 disarms.
  */
 void fin_alloc_fail_after(long n, int persistent);
+/**
+ * Keep freed blocks up to @p largest bytes in the process heap instead of
+ * handing them back to the kernel (glibc mallopt M_MMAP_THRESHOLD and
+ * M_TRIM_THRESHOLD).  For stages that allocate and free the same large
+ * workspaces over and over (a sparse factorization per Newton iteration, a
+ * draw buffer per figure): glibc would otherwise map each anew and fault it
+ * in page by page.  Returns 0 if the allocator refused the setting.
+ */
+int fin_alloc_keep_freed_memory(size_t largest);
 /** Number of live blocks allocated through the layer (leak checks in tests). */
 long fin_alloc_live_blocks(void);
 

@@ -36,7 +36,6 @@
 
 #include <ctype.h>
 #include <errno.h>
-#include <malloc.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -460,8 +459,7 @@ int main(int argc, char **argv)
      * kernel and fault them in again, page by page, on the next figure: Mesa's draw
      * buffers of an indexed 10^5-triangle draw cost ~6000 page faults, ~50 ms a figure,
      * and the first figure reuses what reading the mesh freed) */
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    fin_alloc_keep_freed_memory((size_t)512 << 20);
     /* llvmpipe unless the user chose a driver (softpipe draws lines and silhouettes differently) */
     setenv("GALLIUM_DRIVER", "llvmpipe", 0);
     int code = parse(argc, argv, &control);

@@ -174,6 +174,10 @@ int main(int argc, char **argv)
     forward_ctrl c;
     memset(&c, 0, sizeof c);
     fin_log_init(PROGRAM);
+    /* every Newton iteration allocates and frees the factorization's workspace:
+     * keeping it in the heap made a TC2 UMFPACK factorization 4x faster (0.047 s ->
+     * 0.011 s CPU, 125000 -> 5000 page faults for 40 of them) */
+    fin_alloc_keep_freed_memory((size_t)1 << 30);
     int status = parse(argc, argv, &c);
     if (c.help) {
         usage(stdout);
