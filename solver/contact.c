@@ -95,6 +95,7 @@ typedef struct tree_node {
 
 typedef struct slot {
     int64_t tri, face;      /* -1: no candidate */
+    int64_t prev_tri;       /* tri before the last update */
     int feature, sigma;
     int active, prev_active;
     double distance, gap, lambda, force;
@@ -106,6 +107,7 @@ typedef struct slot {
 
 struct fin_contact {
     fin_contact_settings settings;
+    int faces_frozen;       /* fin_contact_freeze_faces: update keeps every slot's triangle */
     size_t n_nodes, n_faces, n_tris;
     int64_t *conn;          /* 4 per face */
     double *h;              /* per node, mm */
@@ -906,7 +908,7 @@ int fin_contact_create(size_t n_nodes, const double *X, size_t n_faces, const in
         goto cleanup;
     }
     for (size_t i = 0; i < n_slots; i++) {
-        ct->slots[i].tri = ct->slots[i].face = -1;
+        ct->slots[i].tri = ct->slots[i].face = ct->slots[i].prev_tri = -1;
         ct->slots[i].face_rec = ct->slots[i].face_mark = -1;
     }
     tree_build(ct, X);
@@ -1148,6 +1150,18 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
             bd[c] = INFINITY;
             bt[c] = sec[c] = -1;
         }
+        const size_t stride = 2 * nc;
+        if (ct->faces_frozen) {
+            /* frozen: the triangles of the last update, gaps and activity from the state */
+            for (size_t k = 0; k < stride; k++) {
+                slot *sl = &ct->slots[s * stride + k];
+                sl->prev_active = sl->active;
+                sl->prev_tri = sl->tri;
+                if (sl->tri >= 0)
+                    slot_evaluate(ct, s, sl->tri, sl);
+            }
+            continue;
+        }
         if (ct->nf_start[s + 1] > ct->nf_start[s]) {
             search_slave(ct, s, r2, bd, bt, NULL);
             /* sandwiched nodes: the closest triangle on the other side, per component */
@@ -1168,11 +1182,11 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
                 search_slave(ct, s, r2, bd2, sec, &second);
             }
         }
-        const size_t stride = 2 * nc;
         for (size_t c = 0; c < nc; c++) {
             /* the second pair of the component: a sandwiched node's other sheet */
             slot *s2 = &ct->slots[s * stride + 2 * c + 1];
             s2->prev_active = s2->active;
+            s2->prev_tri = s2->tri;
             if (sec[c] >= 0)
                 sec[c] = keep_previous(ct, s, s2->tri, sec[c], r2, fp + 3 * c);
             if (sec[c] >= 0)
@@ -1185,6 +1199,7 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
             }
             slot *sl = &ct->slots[s * stride + 2 * c];
             sl->prev_active = sl->active;
+            sl->prev_tri = sl->tri;
             bt[c] = keep_previous(ct, s, sl->tri, bt[c], r2, NULL);
             if (bt[c] < 0 && sl->face_rec >= 0) {
                 /* nothing within the radius: a node that went through its
@@ -1220,7 +1235,7 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
     /* statistics */
     {
         fin_contact_stats *st = &ct->stats;
-        st->candidates = st->active = st->activated = st->deactivated = 0;
+        st->candidates = st->active = st->activated = st->deactivated = st->face_switches = 0;
         st->min_gap = ct->radius;
         st->contact_area = 0.0;
         for (size_t s = 0; s < n; s++) {
@@ -1234,6 +1249,7 @@ int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active)
                 st->active += (size_t)sl->active;
                 st->activated += (size_t)(sl->active && !sl->prev_active);
                 st->deactivated += (size_t)(!sl->active && sl->prev_active);
+                st->face_switches += (size_t)(sl->active && sl->prev_active && sl->tri != sl->prev_tri);
                 any |= sl->active;
             }
             if (any)
@@ -1252,6 +1268,12 @@ cleanup:
     fin_free(first_point);
     ct->stats.seconds_search += omp_get_wtime() - t0;
     return status;
+}
+
+void fin_contact_freeze_faces(fin_contact *ct, int on)
+{
+    if (ct)
+        ct->faces_frozen = on != 0;
 }
 
 /* ---- assembly ----------------------------------------------------------- */

@@ -117,6 +117,16 @@ void fin_contact_destroy(fin_contact **ct);
 int fin_contact_update(fin_contact *ct, const double *x, size_t *n_active);
 
 /**
+ * With @p on, later updates do not search: every pair keeps the triangle of
+ * the last update (no pair is created or dropped), its gap and activity
+ * follow the positions.  For Newton iterations that cycle between two
+ * closest triangles of a concave master, where the gap is continuous but
+ * its gradient is not: with the triangles fixed residual and tangent are
+ * smooth again.  fin_contact_accept and @p on = 0 end it.
+ */
+void fin_contact_freeze_faces(fin_contact *ct, int on);
+
+/**
  * Add the contact residual dPi/dx to @p f (3 n_nodes, N; may be NULL) and
  * the energy Pi to *@p energy (N mm; may be NULL), at the positions of the
  * last update, and call @p add_block (may be NULL) once per active pair
@@ -220,6 +230,7 @@ typedef struct fin_contact_stats {
     size_t active;            /**< active pairs */
     size_t activated;         /**< pairs active now and not at the previous update */
     size_t deactivated;       /**< pairs active at the previous update and not now */
+    size_t face_switches;     /**< pairs active at both updates whose triangle changed */
     double min_gap;           /**< mm, over the candidates (search radius if none) */
     double contact_area;      /**< mm^2: half the tributary area of slaves with an active pair */
     double search_radius;     /**< mm, in use */

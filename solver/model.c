@@ -284,6 +284,11 @@ static int contact_update(fin_model *m, const double *state)
     return fin_contact_update(m->contact, m->contact_x, NULL);
 }
 
+int fin_model_update_contact(fin_model *model, const double *state)
+{
+    return model->contact ? contact_update(model, state) : FIN_OK;
+}
+
 int fin_model_finalize(fin_model *model)
 {
     size_t n = 0;

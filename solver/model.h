@@ -141,6 +141,8 @@ int fin_model_set_contact(fin_model *model, fin_contact *contact);
  * sides and faces of the pairs, tree rebuilt).  No-op without contact.
  */
 int fin_model_accept_contact(fin_model *model);
+/** The contact search alone at @p state (no assembly); FIN_OK without contact. */
+int fin_model_update_contact(fin_model *model, const double *state);
 
 /** Number the free equations and build the tangent pattern; call after constraints. */
 int fin_model_finalize(fin_model *model);

@@ -291,6 +291,8 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             reason[0] = '\0';
             double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
             int have_tangent = 0, first = 1, passes = 0, changing = 0, unsettled = 0;
+            int frozen = 0, face_cycling = 0;
+            fin_contact_freeze_faces(m->contact, 0);
             fin_assembly_info info;
             for (iteration = 1; iteration <= first - 1 + s->max_iterations; iteration++) {
                 if (!have_tangent) {
@@ -464,6 +466,21 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 } else
                     fin_verbose("  step %d t %.6g iteration %d: |R| %.3e |du| %.3e energy %.3e eta %.3g",
                                 step + 1, t_new, iteration, rnorm, dnorm, enorm, eta);
+                if (m->contact && !frozen) {
+                    /* pairs changing triangle at each of the last 3 updates: Newton is cycling
+                     * across a kink of the gap's gradient (a concave master); fix the triangles
+                     * for the rest of this attempt */
+                    fin_contact_stats cst;
+                    fin_contact_get_stats(m->contact, &cst);
+                    face_cycling = cst.face_switches > 0 ? face_cycling + 1 : 0;
+                    if (face_cycling >= 3) {
+                        fin_contact_freeze_faces(m->contact, 1);
+                        frozen = 1;
+                        result->contact_freezes++;
+                        fin_verbose("  step %d t %.6g: contact triangles switching in each of the last "
+                                    "3 iterations: frozen for this attempt", step + 1, t_new);
+                    }
+                }
                 if (!isfinite(rnorm)) {
                     snprintf(reason, sizeof reason, "residual is not finite");
                     break;
@@ -493,7 +510,21 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     if (m->contact) {
                         fin_contact_stats cst;
                         fin_contact_get_stats(m->contact, &cst);
-                        if (cst.activated + cst.deactivated > 0 && unsettled < 2) {
+                        int settled = cst.activated + cst.deactivated == 0;
+                        if (frozen) {
+                            /* converged with the triangles fixed: search again; a pair that
+                             * appears (a node reaching a face it had no pair with) is iterated
+                             * on, a pair that only changes triangle is accepted as it is (its
+                             * gap differs by the kink's second-order amount) */
+                            fin_contact_freeze_faces(m->contact, 0);
+                            frozen = 0;
+                            face_cycling = 0;
+                            FIN_TRY(fin_model_update_contact(m, q));
+                            fin_contact_get_stats(m->contact, &cst);
+                            settled = cst.activated == 0;
+                            have_tangent = 0;
+                        }
+                        if (!settled && unsettled < 2) {
                             unsettled++;
                             result->contact_unsettled++;
                             changing++;

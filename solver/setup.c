@@ -496,6 +496,7 @@ json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *
                                           : 0.0));
         json_object_set_new(totals, "contact_augmentations", json_integer(result->contact_augmentations));
         json_object_set_new(totals, "contact_unsettled", json_integer(result->contact_unsettled));
+        json_object_set_new(totals, "contact_freezes", json_integer(result->contact_freezes));
         json_object_set_new(totals, "contact_pattern_rebuilds", json_integer(model->contact_rebuilds));
     }
     return totals;

@@ -306,6 +306,105 @@ static void test_fd_features(void)
         }
 }
 
+/* The candidate pair of slave s against the master component (node < 9), or a
+ * pair with slave -1. */
+static fin_contact_pair master_pair(const fin_contact *ct, int64_t s)
+{
+    size_t n = 0;
+    fin_contact_pairs(ct, FIN_CONTACT_CANDIDATES, &n, NULL);
+    fin_contact_pair *pairs = calloc(n + 1, sizeof *pairs), found;
+    memset(&found, 0, sizeof found);
+    found.slave = -1;
+    fin_contact_pairs(ct, FIN_CONTACT_CANDIDATES, &n, pairs);
+    for (size_t i = 0; i < n; i++)
+        if (pairs[i].slave == s && pairs[i].triangle[0] < 9)
+            found = pairs[i];
+    free(pairs);
+    return found;
+}
+
+/* Move the slave triangle (nodes 9-11) by d. */
+static void shift_slave(geo *g, const double *d)
+{
+    for (size_t a = 9; a < 12; a++)
+        for (int k = 0; k < 3; k++)
+            g->x[3 * a + (size_t)k] += d[k];
+}
+
+/*
+ * fin_contact_freeze_faces: over the flat 2 x 2 master (z = 0, h 0.2) the
+ * slave node 9 at 0.1 above starts over face 0's first triangle
+ * (0,0)-(1,0)-(1,1) and moves to x = 1.05, over face 2.  Unfrozen, its pair
+ * moves to face 2 (gap 0.1 - 0.2) and the move counts as a face switch;
+ * frozen, it keeps the first triangle, whose closest point is now on its
+ * edge x = 1 (gap sqrt(0.05^2 + 0.1^2) - 0.2, exact), and the frozen
+ * residual and tangent agree with central differences there (the pairing
+ * is fixed, so nothing switches under the perturbations).  Moved far away
+ * (x = 1.6, y = 1.4) the frozen pair is to the vertex (1,1) and inactive.
+ */
+static void test_freeze_faces(void)
+{
+    geo g;
+    const double start[3] = {0.62, 0.31, 0.1};
+    fd_config(&g, 0.0, start, 0.0);
+    fin_contact_settings st;
+    fin_contact_settings_default(&st);
+    st.penalty = 50.0;
+    fin_contact *ct = NULL;
+    TEST_OK(fin_contact_create(g.n_nodes, g.x, g.n_faces, g.conn, g.h, NULL, &st, &ct));
+    TEST_OK(fin_contact_update(ct, g.x, NULL));
+    fin_contact_pair p0 = master_pair(ct, 9);
+    TEST_CHECK(p0.slave == 9 && p0.face == 0 && p0.active, "start: slave 9 on face %lld (active %d)",
+               (long long)p0.face, p0.active);
+    /* frozen: the same triangle after the move */
+    fin_contact_freeze_faces(ct, 1);
+    const double move[3] = {1.05 - 0.62, 0.5 - 0.31, 0.0};
+    shift_slave(&g, move);
+    TEST_OK(fin_contact_update(ct, g.x, NULL));
+    fin_contact_pair p1 = master_pair(ct, 9);
+    fin_contact_stats cs;
+    fin_contact_get_stats(ct, &cs);
+    TEST_CHECK(p1.face == 0 && memcmp(p1.triangle, p0.triangle, sizeof p0.triangle) == 0,
+               "frozen: slave 9 moved to face %lld", (long long)p1.face);
+    TEST_CHECK(cs.face_switches == 0, "frozen: %zu face switches", cs.face_switches);
+    /* exact geometry; 1e-12 is round-off */
+    TEST_CLOSE(p1.gap, sqrt(0.05 * 0.05 + 0.1 * 0.1) - 0.2, 1e-12, 0.0, "frozen gap to the edge x = 1");
+    double ef, ek, fn;
+    fd_check(ct, g.n_nodes, g.x, &ef, &ek, &fn);
+    /* 1e-6: the bound (as test_fd_features) */
+    TEST_CHECK(fn > 0.0 && ef <= 1e-6 && ek <= 1e-6, "frozen FD: force %.3g, residual %.3g, tangent %.3g",
+               fn, ef, ek);
+    if (getenv("FIN_TEST_VERBOSE"))
+        fprintf(stderr, "fd frozen edge pair: residual %.2e tangent %.2e\n", ef, ek);
+    /* frozen and far: the vertex (1,1), inactive */
+    const double far[3] = {1.6 - 1.05, 1.4 - 0.5, 0.0};
+    shift_slave(&g, far);
+    TEST_OK(fin_contact_update(ct, g.x, NULL));
+    fin_contact_pair p2 = master_pair(ct, 9);
+    TEST_CHECK(p2.face == 0 && !p2.active, "frozen far: face %lld active %d", (long long)p2.face, p2.active);
+    TEST_CLOSE(p2.gap, sqrt(0.6 * 0.6 + 0.4 * 0.4 + 0.1 * 0.1) - 0.2, 1e-12, 0.0, "frozen gap to the vertex (1,1)");
+    /* unfrozen: back over face 2 ([1,2] x [0,1]) the search finds it; from the frozen face 0 pair (inactive)
+     * to an active one is an activation, not a switch; one more update there switches nothing */
+    const double back[3] = {1.05 - 1.6, 0.5 - 1.4, 0.0};
+    shift_slave(&g, back);
+    fin_contact_freeze_faces(ct, 0);
+    TEST_OK(fin_contact_update(ct, g.x, NULL));
+    fin_contact_pair p3 = master_pair(ct, 9);
+    TEST_CHECK(p3.face == 2 && p3.active, "unfrozen: face %lld active %d", (long long)p3.face, p3.active);
+    TEST_CLOSE(p3.gap, 0.1 - 0.2, 1e-12, 0.0, "unfrozen gap over face 2");
+    /* an active pair that changes triangle is counted: slide to face 3 over (1.6, 1.4)
+     * in one update */
+    const double slide[3] = {1.6 - 1.05, 1.4 - 0.5, 0.0};
+    shift_slave(&g, slide);
+    TEST_OK(fin_contact_update(ct, g.x, NULL));
+    fin_contact_get_stats(ct, &cs);
+    fin_contact_pair p4 = master_pair(ct, 9);
+    TEST_CHECK(p4.face == 3 && p4.active, "slid: face %lld active %d", (long long)p4.face, p4.active);
+    TEST_CHECK(cs.face_switches >= 1, "slid: %zu face switches", cs.face_switches);
+    fin_contact_destroy(&ct);
+    geo_free(&g);
+}
+
 /* Random sweep: a warped 3 x 3 master, a small random slave triangle at a
  * random place and height (either side); whatever the closest features are,
  * the FD check must hold.  Over the sweep every feature kind must occur. */
@@ -1265,7 +1364,7 @@ static void test_timings_10k_faces(void)
     geo_free(&g);
 }
 
-TEST_MAIN(TEST(test_fd_features), TEST(test_fd_random_sweep), TEST(test_fd_tunnelled_and_augmented), TEST(test_plates_matching),
+TEST_MAIN(TEST(test_fd_features), TEST(test_freeze_faces), TEST(test_fd_random_sweep), TEST(test_fd_tunnelled_and_augmented), TEST(test_plates_matching),
           TEST(test_plates_non_matching), TEST(test_exclusion_single_sheet),
           TEST(test_fold_self_contact), TEST(test_side_memory), TEST(test_pattern_changes), TEST(test_global_system), TEST(test_augment),
           TEST(test_tree_equals_brute), TEST(test_newton_convergence), TEST(test_bad_input),
