@@ -589,20 +589,27 @@ static int annulus_normal(const fin_mesh *mesh, const double *x, const double ar
     smallest_eigenvector(cov, normal);
     normalize3(normal);
     /* orientation: where the annulus is known and the leaflets clearly hang to one side of
-     * its plane (more than 5 % of the annulus RMS radius), that side is the ventricle;
-     * otherwise the FE normals' side is the atrium */
+     * its plane (more than 5 % of the annulus RMS radius) in the mesh's own, reference
+     * points, that side is the ventricle; otherwise the FE normals' side is the atrium.
+     * The reference, not the drawn state: closed leaflets billow toward the atrium and
+     * may have more of their area above the annulus than below (TC2 closed: bellies at
+     * +3.6 mm, free edges at -5 mm), which flipped the side views of a result. */
     int oriented = 0;
     if ((a || set) && count >= 3) {
-        double all[3] = {0, 0, 0}, radius2 = 0.0;
+        const double *X = mesh->points;
+        double all[3] = {0, 0, 0}, radius2 = 0.0, ref_mean[3] = {0, 0, 0};
         for (size_t p = 0; p < mesh->n_points; p++)
-            for (int k = 0; k < 3; k++)
-                all[k] += x[3 * p + (size_t)k] / (double)mesh->n_points;
+            for (int k = 0; k < 3; k++) {
+                all[k] += X[3 * p + (size_t)k] / (double)mesh->n_points;
+                if (use[p])
+                    ref_mean[k] += X[3 * p + (size_t)k] / (double)count;
+            }
         for (size_t p = 0; p < mesh->n_points; p++)
             if (use[p])
                 for (int k = 0; k < 3; k++)
-                    radius2 += (x[3 * p + (size_t)k] - mean[k]) * (x[3 * p + (size_t)k] - mean[k]) /
+                    radius2 += (X[3 * p + (size_t)k] - ref_mean[k]) * (X[3 * p + (size_t)k] - ref_mean[k]) /
                                (double)count;
-        double offset[3] = {all[0] - mean[0], all[1] - mean[1], all[2] - mean[2]};
+        double offset[3] = {all[0] - ref_mean[0], all[1] - ref_mean[1], all[2] - ref_mean[2]};
         double d = dot3(offset, normal);
         if (fabs(d) > 0.05 * sqrt(radius2)) {
             if (d > 0.0)

@@ -638,6 +638,41 @@ static void test_deformed(void)
     fin_mesh_destroy(&mesh);
 }
 
+/* A result drawn deformed keeps the atrium of its reference: a cup hanging below its
+ * annulus ring (z = 0; the ventricle below, the atrium +z) whose displacement turns it
+ * inside out above the ring, as closed leaflets billow toward the atrium.  The normal
+ * must stay +z (it followed the drawn state before, and the side views came out upside
+ * down for a closed TC2). */
+static void test_deformed_keeps_atrium(void)
+{
+    pin_driver();
+    TEST_CHECK(renderer, "renderer");
+    fin_mesh *mesh = NULL;
+    fin_image *image = NULL;
+    fin_render_info info;
+    TEST_OK(build_hemisphere(5.0, 6, 24, &mesh));
+    fin_array *ring, *u;
+    TEST_OK(fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &ring));
+    TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
+    for (size_t p = 0; p < mesh->n_points; p++) {
+        double *x = mesh->points + 3 * p;
+        x[2] = -x[2]; /* the cup hangs below the ring */
+        ring->ints[p] = x[2] == 0.0;
+        u->reals[3 * p + 2] = -2.0 * x[2]; /* drawn: mirrored above it */
+    }
+    fin_render_options o;
+    fin_render_options_default(&o);
+    o.width = 200;
+    o.height = 150;
+    o.view = FIN_VIEW_SIDE;
+    TEST_OK(fin_render_figure(renderer, mesh, &o, &image, &info));
+    TEST_CHECK(info.deformed == 1, "drawn deformed");
+    /* the ring is exactly z = 0 and the orientation a sign: exact up to round-off */
+    TEST_CLOSE(info.annulus_normal[2], 1.0, 1e-12, 0, "atrium on +z, from the reference cup");
+    fin_image_destroy(&image);
+    fin_mesh_destroy(&mesh);
+}
+
 static void test_bad_inputs(void)
 {
     pin_driver();
@@ -885,5 +920,5 @@ static void test_texas_trivalve(void)
 TEST_MAIN(TEST(test_colormap_tables), TEST(test_ticks), TEST(test_hemisphere_colours),
           TEST(test_colorbar_and_cell_field), TEST(test_nonfinite_values), TEST(test_baselines),
           TEST(test_baseline_failure_writes_diff), TEST(test_deterministic),
-          TEST(test_deformed), TEST(test_bad_inputs), TEST(test_allocation_torture), TEST(test_stage),
+          TEST(test_deformed), TEST(test_deformed_keeps_atrium), TEST(test_bad_inputs), TEST(test_allocation_torture), TEST(test_stage),
           TEST(test_texas_trivalve))
