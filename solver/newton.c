@@ -366,6 +366,24 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     int st = evaluate(m, s, integrator, trial, t_new, Rt, Rst, want_tangent,
                                       &trial_energy, &info);
                     evaluations++;
+                    /* an update that multiplies the residual by 1e4 (and exceeds 1e4 times the
+                     * accepted steps' first residuals) has left the region where the
+                     * linearization means anything: treat it like a failed element, also
+                     * without line search (at TC2's first contact an update took |R| from
+                     * 0.23 to 1.1e8 and the step then spent 20 iterations recovering) */
+                    if (st == FIN_OK && evaluations == 1 && R_ref > 0.0 &&
+                        norm2(ne, Rt) > 1e4 * fmax(norm2(ne, R), R_ref)) {
+                        if (++halvings > 12) {
+                            snprintf(reason, sizeof reason, "line search: the residual grows by more "
+                                     "than 1e4 even at eta = %.3g", eta);
+                            break;
+                        }
+                        hi = eta;
+                        s_hi = INFINITY;
+                        eta *= 0.5;
+                        evaluations = 0;
+                        continue;
+                    }
                     if (st != FIN_OK || !all_finite(ne, Rt)) {
                         if (++halvings > 12) {
                             snprintf(reason, sizeof reason,
