@@ -51,8 +51,15 @@
  * augmented-Lagrangian pass (fin_contact_augment); when it changed the
  * multipliers by more than contact_al_tolerance (relative) the iterations
  * restart at the same load (with fresh reference norms), up to the given
- * number of passes.  At acceptance fin_model_accept_contact records the
- * contact sides.
+ * number of passes.  When pairs change triangle (not activity) in 3
+ * iterations in a row, the closest triangles are frozen for the rest of the
+ * attempt (fin_contact_freeze_faces: Newton cycling across a kink of the
+ * gap's gradient on a concave master); at convergence the search runs again
+ * and only a pair that became active is iterated on.  At acceptance
+ * fin_model_accept_contact records the contact sides.
+ * Line search: backtracking (halving) on a failed evaluation, and on a
+ * first trial whose residual exceeds 1e4 max(||R_k||, R_ref), also when the
+ * line search is off.
  * Dynamic analysis (settings.dynamic, dynamics.c): t is time (s) and the
  * load factor min(t / ramp_time, 1); each evaluation turns the static
  * residual and tangent into the generalized-alpha effective ones (inertia,
