@@ -69,7 +69,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("case", "radius", LENGTH, "10 mm", POSITIVE, "tc1: membrane radius."),
     REAL("case", "orifice_radius", LENGTH, "12 mm", POSITIVE, "tc2: radius of the circle the two annulus arcs lie on."),
     REAL("case", "leaflet_span", ANGLE, "100 deg", "(0,3.1416)", "tc2: angle subtended by each leaflet's annulus arc."),
-    REAL("case", "leaflet_height", LENGTH, "14 mm", POSITIVE, "tc2: leaflet height, annulus to free edge."),
+    REAL("case", "leaflet_height", LENGTH, "16 mm", POSITIVE, "tc2: leaflet height, annulus to free edge, at the middle of each leaflet."),
     REAL("case", "commissural_diameter", LENGTH, "34 mm", POSITIVE, "tc3: commissure-to-commissure annulus diameter."),
     REAL("case", "septal_lateral_diameter", LENGTH, "26 mm", POSITIVE, "tc3: anterior-to-posterior (septal-lateral) annulus diameter."),
     REAL("case", "anterior_depth", LENGTH, "6 mm", POSITIVE, "tc3: part of the septal-lateral diameter in front of the commissural line (the D-shape's flat side)."),
@@ -79,7 +79,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("case", "commissure_height", LENGTH, "4 mm", POSITIVE, "tc3: leaflet height at the commissures."),
     REAL("case", "leaflet_tilt", ANGLE, "15 deg", "[0,1.5708)", "tc2, tc3: inward tilt of the open leaflets from the valve axis."),
     REAL("case", "papillary_depth", LENGTH, "22 mm", POSITIVE, "tc2, tc3: papillary muscle tips below the annular plane."),
-    REAL("case", "chordae_closed_depth", LENGTH, "6 mm", NONNEGATIVE, "tc2, tc3: depth below the annular plane at which the free edge makes a chord straight (its rest length: slack while open, taut when closed)."),
+    REAL("case", "chordae_closed_depth", LENGTH, "6 mm", NONNEGATIVE, "tc2, tc3: depth below the annular plane at which the free edge makes a chord straight (its rest length: slack while open, taut when closed); tc2: also the depth of the closed free edges, which sets the leaflets' ruling lengths."),
     REAL("case", "papillary_radius", LENGTH, "9.5 mm", NONNEGATIVE, "tc2: tips' distance from the axis toward their leaflet; tc3: tips' distance from the axis along the commissural line."),
     REAL("case", "papillary_offset", LENGTH, "2 mm", NULL, "tc3: tips' shift toward the posterior annulus."),
     INT("case", "chordae_count", "24", "[0,10000]", "tc2: chordae per leaflet; tc3: chordae in total (evenly spaced along the free edge)."),
@@ -134,6 +134,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("chordae", "force", FORCE, "2000 mN", POSITIVE, "Force of one chord at stretch_taut."),
     REAL("chordae", "stretch_slack", NONE, "1.01", "[1,inf)", "Stretch below which a chord carries no force."),
     REAL("chordae", "stretch_taut", NONE, "1.03", "(1,inf)", "Stretch at which a chord carries force; beyond it the force grows linearly."),
+    INT("chordae", "insertion_branches", "1", "[1,16]", "Free-edge nodes each chord is spread over (a fan: the nodes nearest its insertion, each branch with 1/n of the force), so that a chord does not pull on a single node of the mesh."),
     TEXT("chordae", "papillary_points", "papillary.mrk.json", "Papillary muscle tips (Slicer markups point list)."),
 
     /* --- [solver]: Newton and time stepping (issue 5).  The paper runs FEBio

@@ -28,11 +28,11 @@ int fin_synth_params_default(int test_case, fin_synth_params *p)
         p->curve_points = 13;
         p->orifice_radius = 12.0;
         p->half_span = 50.0 * M_PI / 180.0;
-        p->leaflet_height = 14.0;
+        p->leaflet_height = 16.0;
         p->tilt = 30.0 * M_PI / 180.0;
         p->papillary_depth = 24.0;
         p->papillary_radius = 6.0;
-        p->chordae = 5;
+        p->chordae = 9;
         p->chordae_closed_depth = 6.0;
         break;
     case 3:
@@ -180,24 +180,53 @@ int fin_synth_build(const fin_synth_params *p, fin_synth_case **out)
             snprintf(name, sizeof name, "free_edge_%d", l + 1);
             FIN_TRY(curve_alloc(&s->free_edge[l], name, 0, n));
             /* leaflet 1 centred on -y, leaflet 2 on +y; both arcs run counter-clockwise
-             * seen from +z */
+             * seen from +z.  e: from the valve axis to the middle of the leaflet's arc,
+             * t: along the arc's chord (the coaptation line). */
             double centre = l == 0 ? -0.5 * M_PI : 0.5 * M_PI;
+            double e[2] = {cos(centre), sin(centre)}, t[2] = {-sin(centre), cos(centre)};
+            double R = p->orifice_radius, H = p->leaflet_height, zc = p->chordae_closed_depth;
+            double open_out = R - H * sin(p->tilt); /* the free edge's plane, from the axis */
+            double overlap = sqrt(H * H - zc * zc) - R;
+            if (!(overlap > 0.0))
+                FIN_TRY(fin_error(FIN_ERR_INPUT, "TC2: leaflet_height %g mm is too short to reach the "
+                                                 "valve axis at chordae_closed_depth %g mm below an "
+                                                 "orifice of radius %g mm",
+                                  H, zc, R));
             for (size_t i = 0; i < n; i++) {
                 double psi = centre - p->half_span + 2 * p->half_span * (double)i / (double)(n - 1);
-                double ex = cos(psi), ey = sin(psi);
                 double *a = s->annulus[l].points + 3 * i, *f = s->free_edge[l].points + 3 * i;
-                a[0] = p->orifice_radius * ex;
-                a[1] = p->orifice_radius * ey;
+                a[0] = R * cos(psi);
+                a[1] = R * sin(psi);
                 a[2] = 0;
-                f[0] = a[0] - p->leaflet_height * sin(p->tilt) * ex;
-                f[1] = a[1] - p->leaflet_height * sin(p->tilt) * ey;
-                f[2] = -p->leaflet_height * cos(p->tilt);
+                /* the ruling from a keeps its place `along` the coaptation line; its length
+                 * takes the free edge, closed, to `overlap` past the axis at depth zc */
+                double along = R * sin(psi - centre), radial = R * cos(psi - centre);
+                double length = hypot(radial + overlap, zc);
+                double drop2 = length * length - (radial - open_out) * (radial - open_out);
+                if (!(drop2 > 0.0))
+                    FIN_TRY(fin_error(FIN_ERR_INPUT, "TC2: leaflet_tilt %g deg leaves the free edge "
+                                                     "out of reach at the end of the arc",
+                                      p->tilt * 180.0 / M_PI));
+                f[0] = along * t[0] + open_out * e[0];
+                f[1] = along * t[1] + open_out * e[1];
+                f[2] = -sqrt(drop2);
             }
             s->tips[3 * l] = 0;
             s->tips[3 * l + 1] = (l == 0 ? -1 : 1) * p->papillary_radius;
             s->tips[3 * l + 2] = -p->papillary_depth;
         }
         FIN_TRY(add_chordae(s, (size_t)(p->chordae > 0 ? p->chordae : 0), 1, 0.0, p->chordae_closed_depth));
+        /* closed, the free edges lie on the coaptation line (the chord axis through the
+         * valve axis): a chord is straight when its insertion has moved there */
+        size_t per = (size_t)(p->chordae > 0 ? p->chordae : 0);
+        for (size_t k = 0; k < s->n_chordae; k++) {
+            double centre = k / per == 0 ? -0.5 * M_PI : 0.5 * M_PI;
+            double e[2] = {cos(centre), sin(centre)};
+            const double *q = s->insertions + 3 * k;
+            double radial = q[0] * e[0] + q[1] * e[1];
+            double closed[3] = {q[0] - radial * e[0], q[1] - radial * e[1], -p->chordae_closed_depth};
+            s->rest_length[k] = dist3(closed, s->tips + 3 * (size_t)s->chord_tip[k]);
+        }
     } else if (p->test_case == 3) {
         if (!(p->cc_diameter > 0 && p->sl_diameter > p->anterior_depth && p->anterior_depth > 0 &&
               p->commissure_height > 0 && p->anterior_height >= p->commissure_height &&

@@ -3,10 +3,21 @@
  * TC1 membrane: a flat circle of radius R in the plane z = 0, run
  *   counter-clockwise seen from +z (the atrium side).
  * TC2 two leaflets: two annulus arcs of a circle of radius R2 centred on -y
- *   and +y, each spanning 2*half_span; each free edge is the arc moved by the
- *   leaflet height H along (-cos(tilt) e_z + sin(tilt) e_inward), so the two
- *   leaflets face each other across the orifice.  One papillary tip per
- *   leaflet below it; chordae from evenly spaced free-edge points to it.
+ *   and +y, each spanning 2*half_span; the two leaflets face each other across
+ *   the orifice and close onto the line between them (the coaptation line,
+ *   the x axis).  With e the unit vector from the axis to the middle of a
+ *   leaflet's arc, an annulus point A = along t + out e (t along the chord)
+ *   has its ruling, of length L = hypot(out + delta, z_c), to the free-edge
+ *   point F = along t + (R2 - H sin(tilt)) e - sqrt(L^2 - (out - R2 + H sin(tilt))^2) e_z:
+ *   open, the free edge lies in a vertical plane (the middle ruling has length
+ *   H and the tilt); closed, with every ruling straight, it would lie on the
+ *   line at depth z_c = chordae_closed_depth, delta = sqrt(H^2 - z_c^2) - R2
+ *   past the axis, so the two free edges press on each other along their
+ *   whole length.  (A free edge that is the arc moved inward, a conical
+ *   leaflet, has to shorten to close and folds onto itself instead.)  One
+ *   papillary tip per leaflet below it; chordae from evenly spaced free-edge
+ *   points to it, straight when the insertion has moved to the coaptation
+ *   line at depth z_c.
  * TC3 mitral valve: saddle-shaped D annulus, phi in [0, 2 pi):
  *     x = CC/2 sin(phi),  y = -d_a cos(phi) (anterior, cos(phi) >= 0) or
  *                             -(SL - d_a) cos(phi) (posterior),

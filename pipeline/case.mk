@@ -2,6 +2,7 @@
 # pipeline/module.mk, after pipeline/cases.mk (the synth + loft rules of tc1-tc3).
 #
 #   make tc1 | tc2 | tc3          the synthetic recovery of a test case into runs/tcN/
+#   make tc2-truth | tc3-truth    its forward run with chordae and contact alone (truth.png)
 #   make CASE=path/to/case        a case folder (with case.ini) or an .ini file into
 #                                 runs/<name>/ (name: the folder's name or the file's stem)
 #   make CASES="a b c" cases      several cases (pipeline/nightly uses this with -k -j N)
@@ -177,6 +178,19 @@ $(foreach c,$(TC_CASES),\
 
 .PHONY: $(TC_CASES)
 $(foreach c,$(TC_CASES),$(eval $(c): $(RUNS)/$(c)/summary.json))
+
+# make tc2-truth | tc3-truth: the forward run with the case's own settings (chordae,
+# contact) alone, and its closed shape coloured by the contact pressure (truth.png).
+define tc_truth_rules
+$(RUNS)/$(1)/truth.png: $(RUNS)/$(1)/truth.vtkhdf $(call pipe_bin,render)
+	$$(if $(Q),@echo "  RENDER  $$@")
+	$(Q)$(PIPE_ENV) $(BIN)/finesse-render $$< -o $$@ --field contact_pressure --view all \
+	    --size $(RENDER_SIZE) --title "$(1): the forward run with chordae, closed (contact pressure)" -q
+
+.PHONY: $(1)-truth
+$(1)-truth: $(RUNS)/$(1)/truth.png
+endef
+$(foreach c,$(TC_CASES),$(eval $(call tc_truth_rules,$(c))))
 
 # CASE=... and CASES="...": `make CASE=x` runs that case (it becomes the default goal).
 PIPE_GOALS :=
