@@ -12,7 +12,10 @@
  * (docs/readme/meshing.md); each chord joins the free_edge node nearest to
  * its insertion point to its papillary tip (a fixed point), rest length the
  * reference distance between that node and the tip, force-stretch law of
- * [chordae] (spring.h).
+ * [chordae] (spring.h).  [chordae] insertion_branches > 1 spreads a chord
+ * over a fan of that many nearest free-edge nodes (each 1/n of the force):
+ * a chord on one node of a 1 mm mesh pulls with ~25 times the node's share
+ * of the pressure, and on TC3 inverted the elements above its insertion.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -226,7 +229,7 @@ cleanup:
 }
 
 int fin_loads_chordae(fin_model *model, const fin_mesh *mesh, const char *path,
-                      const fin_spring_law *law, size_t *count)
+                      const fin_spring_law *law, int branches, size_t *count)
 {
     int status = FIN_OK;
     int *fe = NULL;
@@ -279,35 +282,55 @@ int fin_loads_chordae(fin_model *model, const fin_mesh *mesh, const char *path,
             p[k] = json_number_value(json_array_get(ins, (size_t)k));
             tip[k] = json_number_value(json_array_get(pos, (size_t)k));
         }
-        int64_t best = -1;
-        double bd = INFINITY;
-        for (size_t a = 0; a < mesh->n_points; a++)
-            if (fe[a]) {
-                double d = fin_geom_distance2(mesh->points + 3 * a, p);
-                if (d < bd) {
-                    bd = d;
-                    best = (int64_t)a;
-                }
+        /* the fan's nodes: the n free-edge nodes nearest the insertion, nearest first */
+        enum { MAX_BRANCHES = 16 };
+        int n_branch = branches < 1 ? 1 : (branches > MAX_BRANCHES ? MAX_BRANCHES : branches);
+        int64_t node[MAX_BRANCHES];
+        double node_d2[MAX_BRANCHES];
+        int found = 0;
+        for (size_t a = 0; a < mesh->n_points; a++) {
+            if (!fe[a])
+                continue;
+            double d = fin_geom_distance2(mesh->points + 3 * a, p);
+            if (found == n_branch && d >= node_d2[found - 1])
+                continue;
+            int k = found < n_branch ? found++ : found - 1;
+            for (; k > 0 && node_d2[k - 1] > d; k--) {
+                node[k] = node[k - 1];
+                node_d2[k] = node_d2[k - 1];
             }
-        fin_model_spring sp;
-        memset(&sp, 0, sizeof sp);
-        sp.node = best;
-        sp.node_b = -1;
-        memcpy(sp.anchor, tip, sizeof tip);
+            node[k] = (int64_t)a;
+            node_d2[k] = d;
+        }
+        if (found < n_branch) {
+            status = fin_error(FIN_ERR_INPUT, "%s: chord %zu: [chordae] insertion_branches %d but the mesh "
+                               "has %d free_edge nodes", path, c, n_branch, found);
+            goto cleanup;
+        }
         /* the file's rest length when it gives one, else straight in the mesh's geometry */
         json_t *rest = json_object_get(chord, "rest_length");
         if (rest && !json_is_number(rest)) {
             status = fin_error(FIN_ERR_FORMAT, "%s: chord %zu: \"rest_length\" must be a number (mm)", path, c);
             goto cleanup;
         }
-        sp.rest_length = rest ? json_number_value(rest) : sqrt(fin_geom_distance2(mesh->points + 3 * best, tip));
-        sp.law = *law;
-        if (!(sp.rest_length > 0.0)) {
-            status = fin_error(FIN_ERR_INPUT, "%s: chord %zu: rest length %g mm (node %lld): must be > 0",
-                               path, c, sp.rest_length, (long long)best);
-            goto cleanup;
+        double near_tip = sqrt(fin_geom_distance2(mesh->points + 3 * node[0], tip));
+        double chord_rest = rest ? json_number_value(rest) : near_tip;
+        for (int k = 0; k < n_branch; k++) {
+            fin_model_spring sp;
+            memset(&sp, 0, sizeof sp);
+            sp.node = node[k];
+            sp.node_b = -1;
+            memcpy(sp.anchor, tip, sizeof tip);
+            sp.rest_length = chord_rest + sqrt(fin_geom_distance2(mesh->points + 3 * node[k], tip)) - near_tip;
+            sp.law = *law;
+            sp.law.force_taut = law->force_taut / n_branch;
+            if (!(sp.rest_length > 0.0)) {
+                status = fin_error(FIN_ERR_INPUT, "%s: chord %zu: rest length %g mm (node %lld): must be > 0",
+                                   path, c, sp.rest_length, (long long)node[k]);
+                goto cleanup;
+            }
+            FIN_TRY(fin_model_add_spring(model, &sp));
         }
-        FIN_TRY(fin_model_add_spring(model, &sp));
         added++;
     }
     if (count)

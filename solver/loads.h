@@ -47,10 +47,16 @@ int fin_loads_free_edge_segments(const fin_mesh *mesh, int64_t **segments, size_
 /**
  * Chordae from the finesse-chordae JSON file @p path: for each chord a
  * tension-only spring (law @p law) from the free_edge node nearest to its
- * "insertion" point to its papillary tip (fixed), rest length the reference
- * distance node-tip.  *@p count (may be NULL): the springs added.
+ * "insertion" point to its papillary tip (fixed), rest length the file's
+ * "rest_length" or else the reference distance node-tip.  With @p branches
+ * > 1 the chord ends in a fan: one spring to each of the @p branches
+ * free_edge nodes nearest the insertion point, each with the law's force
+ * divided by @p branches and the rest length changed by the difference of
+ * its node's reference distance to the tip from the nearest node's (so all
+ * branches straighten together in a rigid motion of the free edge).
+ * *@p count (may be NULL): the chords read.
  */
 int fin_loads_chordae(fin_model *model, const fin_mesh *mesh, const char *path,
-                      const fin_spring_law *law, size_t *count);
+                      const fin_spring_law *law, int branches, size_t *count);
 
 #endif /* FIN_LOADS_H */

@@ -318,7 +318,8 @@ int fin_setup_model(const fin_config *cfg, const fin_mesh *mesh, const char *mes
                               fin_config_real(cfg, "chordae", "stretch_slack"),
                               fin_config_real(cfg, "chordae", "stretch_taut")};
         FIN_TRY(relative_to_config(cfg, fin_config_string(cfg, "case", "chordae"), path, sizeof path));
-        FIN_TRY(fin_loads_chordae(model, mesh, path, &law, &info->chordae));
+        FIN_TRY(fin_loads_chordae(model, mesh, path, &law,
+                                  (int)fin_config_int(cfg, "chordae", "insertion_branches"), &info->chordae));
     }
     double sign = !strcmp(fin_config_string(cfg, "loads", "pressure_face"), "atrial") ? -1.0 : 1.0;
     model->pressure = sign * fin_config_real(cfg, "loads", "pressure");

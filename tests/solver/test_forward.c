@@ -9,6 +9,7 @@
 
 #include "mesh_gen.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -191,6 +192,66 @@ static void test_cef_distribution(void)
     fin_mesh_destroy(&mesh);
 }
 
+/*
+ * Chordal fan ([chordae] insertion_branches): strip 4 x 1 (4 x 1 quads), free edge
+ * y = 1, one chord inserting at (2.1, 1, 0) to a tip at (2, 1, -10), rest length 9.
+ * One branch: one spring on node (2, 1), force law as given.  Three branches: the
+ * three nearest free-edge nodes (2, 1), (3, 1), (1, 1), each with a third of the
+ * force, rest lengths 9 + (|X_j - tip| - 10) (exact: sqrt(101) - 10 for the two
+ * outer ones).  With the strip moved 0.3 mm down (stretch 1.0778 in the middle,
+ * 1.0775 outside: the linear part of the law) the three branches' z forces add up
+ * to the single chord's within 1 % (the outer branches' stretch differs in the
+ * fourth digit, ~0.45 % of force, and their direction by cos = 0.9947).
+ */
+static void test_chordal_fan(void)
+{
+    const char *dir = test_tmp_dir();
+    char path[512];
+    snprintf(path, sizeof path, "%s/fan_chordae.json", dir);
+    write_text(path, "{\"format\": \"finesse-chordae\", \"version\": 1, \"units\": \"mm\",\n"
+                     " \"papillary_tips\": [{\"label\": \"P\", \"position\": [2, 1, -10]}],\n"
+                     " \"chordae\": [{\"insertion\": [2.1, 1, 0], \"tip\": 0, \"rest_length\": 9}]}\n");
+    fin_mesh *mesh = NULL;
+    TEST_OK(test_mesh_strip(4.0, 1.0, 4, 1, &mesh));
+    fin_array *fe = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe));
+    for (size_t a = 0; a < mesh->n_points; a++)
+        fe->ints[a] = mesh->points[3 * a + 1] > 1 - 1e-12;
+    fin_spring_law law = {2.0, 1.01, 1.03};
+    double single_force = 0.0, fan_force = 0.0;
+    for (int branches = 1; branches <= 3; branches += 2) {
+        fin_model *model = NULL;
+        size_t count = 0;
+        TEST_OK(fin_model_create(mesh, &model));
+        TEST_OK(fin_loads_chordae(model, mesh, path, &law, branches, &count));
+        TEST_CHECK(count == 1 && model->n_springs == (size_t)branches, "%d branch(es): %zu chords, %zu springs",
+                   branches, count, model->n_springs);
+        double total = 0.0;
+        for (size_t k = 0; k < model->n_springs; k++) {
+            const fin_model_spring *sp = &model->springs[k];
+            const double *X = mesh->points + 3 * sp->node;
+            TEST_CHECK(fabs(X[1] - 1.0) < 1e-12 && fabs(X[0] - 2.1) < 1.5, "spring %zu on free-edge node %lld",
+                       k, (long long)sp->node);
+            /* exact: the rest length shifts by the node's extra distance to the tip */
+            double extra = sqrt((X[0] - 2) * (X[0] - 2) + 100.0) - 10.0;
+            TEST_CLOSE(sp->rest_length, 9.0 + extra, 1e-12, 0.0, "branch rest length");
+            TEST_CLOSE(sp->law.force_taut, 2.0 / branches, 1e-15, 0.0, "branch force");
+            double x[3] = {X[0], X[1], X[2] - 0.3}, f[3], K[9];
+            fin_spring_evaluate(&sp->law, sp->rest_length, x, sp->anchor, f, K);
+            total += -f[2];
+        }
+        if (branches == 1)
+            single_force = total;
+        else
+            fan_force = total;
+        fin_model_destroy(&model);
+    }
+    /* the fan carries the single chord's force (1 %: see above) */
+    TEST_CHECK(single_force > 0.0, "the chord is taut: %.4g N", single_force);
+    TEST_CLOSE(fan_force, single_force, 0.0, 0.01, "fan force = single chord force");
+    fin_mesh_destroy(&mesh);
+}
+
 static void test_forward_prescribed_annulus(void)
 {
     /* Rim moved radially outward by 5 % (from a file, ramped), no pressure:
@@ -366,5 +427,5 @@ static void test_forward_thin_flat_start(void)
     fin_mesh_destroy(&b);
 }
 
-TEST_MAIN(TEST(test_forward_thin_flat_start), TEST(test_forward_prescribed_free_edge), TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
+TEST_MAIN(TEST(test_chordal_fan), TEST(test_forward_thin_flat_start), TEST(test_forward_prescribed_free_edge), TEST(test_forward_dynamic_stage), TEST(test_forward_prescribed_annulus), TEST(test_forward_disc_end_to_end), TEST(test_forward_contact_outputs), TEST(test_forward_usage_and_failures),
           TEST(test_cef_distribution))
