@@ -22,6 +22,13 @@
  * (damped), up to 2 times, each pass with a minimum step of 0.05 so that a
  * hopeless pass fails fast; then the run stops at the last converged pass
  * with a warning (the result is still the last converged state).
+ * A dynamic case ([solver] analysis = dynamic, as the paper's) continues
+ * dynamically from rest: the penalty ramps in over [enforce] ramp_time of
+ * time and the step lasts [enforce] duration, with the case's damping and
+ * time steps (a static continuation of a closed TC2 stalled at 0.3 % of the
+ * penalty ramp: the leaflets are too soft across the coaptation line for
+ * load stepping); each augmentation is then a further [enforce] duration at
+ * the full penalty.
  *
  * Output: the reference mesh with "displacement" (from the reference,
  * diastolic mesh), "director", E1/E2 (core/strain.h), point arrays
@@ -147,6 +154,7 @@ static int run(const enforce_ctrl *c)
     FIN_TRY(fin_enforcement_create(forward, model, c->target_path,
                                    fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));
     FIN_TRY(fin_model_add_hook(model, fin_enforcement_assemble, enforcement, 1));
+    fin_model_set_hook_pairing(model, fin_enforcement_switches, fin_enforcement_freeze);
     model->hold_loads = 1;
     FIN_TRY(fin_model_finalize(model));
 
@@ -160,6 +168,18 @@ static int run(const enforce_ctrl *c)
 
     fin_newton_settings s;
     fin_setup_newton_settings(cfg, &s);
+    fin_dynamic_settings dynamic, dynamic_pass;
+    if (fin_setup_dynamic_settings(cfg, &dynamic)) {
+        dynamic.end_time = fin_config_real(cfg, "enforce", "duration");
+        dynamic.ramp_time = enforcement->ramp ? fin_config_real(cfg, "enforce", "ramp_time") : 0.0;
+        if (!(dynamic.ramp_time > 0.0))
+            dynamic.ramp_time = dynamic.dt_min; /* no ramp: full penalty from the first step */
+        dynamic_pass = dynamic;
+        dynamic_pass.ramp_time = dynamic.dt_min;
+        s.dynamic = &dynamic;
+        fin_info("dynamic enforcement: %g ms, penalty ramped over %g ms", 1e3 * dynamic.end_time,
+                 1e3 * dynamic.ramp_time);
+    }
     int augmented = fin_config_bool(cfg, "enforce", "augmented");
     double al_tolerance = fin_config_real(cfg, "enforce", "al_tolerance");
     int max_augmentations = (int)fin_config_int(cfg, "enforce", "max_augmentations");
@@ -206,6 +226,8 @@ static int run(const enforce_ctrl *c)
     /* an augmentation that needs tiny steps is not worth it: fail fast, damp, or stop
      * (the stability study saw 17 halvings x 25 iterations per failed pass) */
     sa.min_step = fmax(s.min_step, 0.05);
+    if (s.dynamic)
+        sa.dynamic = &dynamic_pass;
     for (int pass = 1; augmented && pass <= max_augmentations; pass++) {
         memcpy(saved_state, model->state, 6 * model->n_nodes * sizeof *saved_state);
         memcpy(saved_alpha, model->alpha, model->n_elements * sizeof *saved_alpha);

@@ -80,6 +80,7 @@ int fin_enforce_face(const fin_enforce_target *target, const double x[12], doubl
         fin_geom_cross(a1, a2, m);
         double j = fin_geom_norm(m);
         fin_enforce_point *state = &points[q];
+        int64_t previous = state->triangle;
         state->gap = 0.0;
         state->triangle = -1;
         state->weight_area = j; /* Gauss weight 1 */
@@ -89,7 +90,18 @@ int fin_enforce_face(const fin_enforce_target *target, const double x[12], doubl
             n[i] = m[i] / j;
         double p0[3], Nt[3];
         int64_t triangle;
-        if (!nearest_hit(target, xq, n, &triangle, p0, Nt))
+        if (target->frozen) {
+            /* the last hit's triangle, its plane extended (smooth in x) */
+            if (previous < 0)
+                continue;
+            const int64_t *ids = target->triangles + 3 * previous;
+            const double *ta = target->points + 3 * ids[0];
+            if (fin_geom_triangle_normal(ta, target->points + 3 * ids[1], target->points + 3 * ids[2], Nt) <= 0.0 ||
+                fabs(fin_geom_dot(Nt, n)) < FIN_ENFORCE_MIN_COSINE)
+                continue;
+            triangle = previous;
+            memcpy(p0, ta, sizeof p0);
+        } else if (!nearest_hit(target, xq, n, &triangle, p0, Nt))
             continue;
         hits++;
         double cosine = fin_geom_dot(n, Nt);

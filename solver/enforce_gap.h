@@ -41,13 +41,15 @@ typedef struct fin_enforce_target {
     double search_radius;      /* mm: hits farther along the normal are ignored */
     int repulsive_only;        /* 1: traction only where lambda + eps g < 0 (the target lies
                                   behind the face, against n: the paper's tension flag off) */
+    int frozen;                /* 1: no ray query; each Gauss point keeps the triangle of its
+                                  last hit (its plane; none without one) */
 } fin_enforce_target;
 
 /** Per Gauss point state (4 per face). */
 typedef struct fin_enforce_point {
     double lambda;      /* AL multiplier (MPa), input */
     double gap;         /* mm, output (0 without a hit) */
-    int64_t triangle;   /* hit target triangle, -1 for none; output */
+    int64_t triangle;   /* hit target triangle, -1 for none; output (input when frozen) */
     double weight_area; /* current area represented by the point (mm^2), output */
 } fin_enforce_point;
 

@@ -105,6 +105,8 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
         goto cleanup;
     }
     memset(e->active, 1, e->n_faces);
+    for (size_t q = 0; q < 4 * e->n_faces; q++)
+        e->points[q].triangle = -1; /* no hit yet */
     FIN_TRY(mark_omitted(mesh, omit_regions ? omit_regions : "", e->active));
     /* automatic penalty E/h from the first section */
     double youngs = 0.0, poisson = 0.0;
@@ -146,10 +148,10 @@ int fin_enforcement_assemble(void *enforcement, const fin_model *model, const do
     double start = omp_get_wtime();
     double ramp = e->ramp ? fmin(fmax(time, 0.0), 1.0) : 1.0;
     double penalty = ramp * e->penalty;
-    long hits = 0, misses = 0;
+    long hits = 0, misses = 0, switches = 0;
     int failed = 0;
     e->ramp_factor = ramp;
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : hits, misses)
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : hits, misses, switches)
     for (size_t face = 0; face < e->n_faces; face++) {
         if (!e->active[face])
             continue;
@@ -163,7 +165,12 @@ int fin_enforcement_assemble(void *enforcement, const fin_model *model, const do
                 eq[3 * a + k] = model->eq[6 * node + (size_t)k];
             }
         fin_enforce_point *points = e->points + 4 * face;
+        int64_t before[4];
+        for (int q = 0; q < 4; q++)
+            before[q] = points[q].triangle;
         int found = fin_enforce_face(&e->query, x, penalty, points, f, tangent ? K : NULL);
+        for (int q = 0; q < 4; q++)
+            switches += points[q].triangle != before[q]; /* another triangle, or hit <-> miss */
         hits += found;
         misses += 4 - found;
         if (found == 0)
@@ -185,6 +192,7 @@ int fin_enforcement_assemble(void *enforcement, const fin_model *model, const do
     }
     e->hits = hits;
     e->misses = misses;
+    e->switches = switches;
     e->seconds_search += omp_get_wtime() - start;
     if (failed)
         return fin_error(FIN_ERR_INTERNAL, "enforcement: a face's equations are not in the tangent pattern");
@@ -312,4 +320,14 @@ void fin_enforcement_gap_stats(const fin_enforcement *e, double *median_abs, dou
         *max_abs = values[count - 1];
     }
     fin_free(values);
+}
+
+long fin_enforcement_switches(void *enforcement)
+{
+    return ((const fin_enforcement *)enforcement)->switches;
+}
+
+void fin_enforcement_freeze(void *enforcement, int on)
+{
+    ((fin_enforcement *)enforcement)->query.frozen = on != 0;
 }

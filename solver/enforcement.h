@@ -50,6 +50,7 @@ typedef struct fin_enforcement {
     double ramp_factor;
     long hits;                 /* Gauss points with a hit */
     long misses;               /* active Gauss points without a hit */
+    long switches;             /* Gauss points whose hit changed: another triangle, or hit <-> none */
     double seconds_search;     /* time in ray queries and face kernels (s) */
 } fin_enforcement;
 
@@ -93,5 +94,10 @@ double fin_enforcement_gap_rms(const fin_enforcement *enforcement);
 /** Gap statistics of the last assembly over the active points with a hit. */
 void fin_enforcement_gap_stats(const fin_enforcement *enforcement, double *median_abs,
                                double *max_abs);
+
+/** fin_model_hook_switches_fn: the last assembly's switches. */
+long fin_enforcement_switches(void *enforcement);
+/** fin_model_hook_freeze_fn: fix (on = 1) every Gauss point's target triangle. */
+void fin_enforcement_freeze(void *enforcement, int on);
 
 #endif /* FIN_ENFORCEMENT_H */

@@ -336,8 +336,39 @@ int fin_model_add_hook(fin_model *model, fin_model_hook_fn assemble, void *conte
 {
     if (model->n_hooks == FIN_MODEL_MAX_HOOKS)
         return fin_error(FIN_ERR_INTERNAL, "model: more than %d assembly hooks", FIN_MODEL_MAX_HOOKS);
-    model->hooks[model->n_hooks++] = (fin_model_hook){assemble, context, unsymmetric};
+    model->hooks[model->n_hooks++] = (fin_model_hook){assemble, context, unsymmetric, NULL, NULL};
     return FIN_OK;
+}
+
+void fin_model_set_hook_pairing(fin_model *model, fin_model_hook_switches_fn switches,
+                                fin_model_hook_freeze_fn freeze)
+{
+    if (model->n_hooks == 0)
+        return;
+    model->hooks[model->n_hooks - 1].switches = switches;
+    model->hooks[model->n_hooks - 1].freeze = freeze;
+}
+
+long fin_model_pairing_switches(const fin_model *model)
+{
+    long n = 0;
+    if (model->contact) {
+        fin_contact_stats st;
+        fin_contact_get_stats(model->contact, &st);
+        n += (long)st.face_switches;
+    }
+    for (size_t k = 0; k < model->n_hooks; k++)
+        if (model->hooks[k].switches)
+            n += model->hooks[k].switches(model->hooks[k].context);
+    return n;
+}
+
+void fin_model_freeze_pairing(fin_model *model, int on)
+{
+    fin_contact_freeze_faces(model->contact, on);
+    for (size_t k = 0; k < model->n_hooks; k++)
+        if (model->hooks[k].freeze)
+            model->hooks[k].freeze(model->hooks[k].context, on);
 }
 
 int fin_model_assemble(fin_model *model, const double *state, double lambda, double *R,

@@ -51,10 +51,20 @@ typedef int (*fin_model_hook_fn)(void *context, const struct fin_model *model, c
 
 #define FIN_MODEL_MAX_HOOKS 4
 
+/**
+ * Optional pairing control of a hook whose residual depends on a search (the
+ * enforcement's ray hits): how many of its pairs changed partner in the last
+ * assembly, and fixing the partners (on = 1) for the rest of a Newton attempt.
+ */
+typedef long (*fin_model_hook_switches_fn)(void *context);
+typedef void (*fin_model_hook_freeze_fn)(void *context, int on);
+
 typedef struct fin_model_hook {
     fin_model_hook_fn assemble;
     void *context;
     int unsymmetric; /* 1 if its tangent may be unsymmetric */
+    fin_model_hook_switches_fn switches; /* may be NULL */
+    fin_model_hook_freeze_fn freeze;     /* may be NULL */
 } fin_model_hook;
 
 /** A section: shell settings and its material. */
@@ -128,6 +138,16 @@ int fin_model_add_spring(fin_model *model, const fin_model_spring *spring);
 
 /** Add an assembly hook (at most FIN_MODEL_MAX_HOOKS). */
 int fin_model_add_hook(fin_model *model, fin_model_hook_fn assemble, void *context, int unsymmetric);
+/** Give the last added hook its pairing control (see fin_model_hook). */
+void fin_model_set_hook_pairing(fin_model *model, fin_model_hook_switches_fn switches,
+                                fin_model_hook_freeze_fn freeze);
+/**
+ * Pairs that changed partner in the last assembly: contact pairs that kept
+ * their activity but changed triangle, and the hooks' switches.
+ */
+long fin_model_pairing_switches(const fin_model *model);
+/** Fix (on = 1) or release every partner choice: contact triangles and hooks. */
+void fin_model_freeze_pairing(fin_model *model, int on);
 
 /**
  * Give the model contact (ownership of @p contact passes to the model, also

@@ -51,11 +51,13 @@
  * augmented-Lagrangian pass (fin_contact_augment); when it changed the
  * multipliers by more than contact_al_tolerance (relative) the iterations
  * restart at the same load (with fresh reference norms), up to the given
- * number of passes.  When pairs change triangle (not activity) in 3
- * iterations in a row, the closest triangles are frozen for the rest of the
- * attempt (fin_contact_freeze_faces: Newton cycling across a kink of the
- * gap's gradient on a concave master); at convergence the search runs again
- * and only a pair that became active is iterated on.  At acceptance
+ * number of passes.  When pairs change partner (contact triangle without
+ * a change of activity, enforcement target triangle) in 3 iterations in a
+ * row, the partners are frozen for the rest of the attempt
+ * (fin_model_freeze_pairing: Newton cycling across a kink of the gap's
+ * gradient on a concave master or a faceted target, or between two target
+ * sheets); at convergence the contact search runs again and only a pair
+ * that became active is iterated on.  At acceptance
  * fin_model_accept_contact records the contact sides.
  * Line search: backtracking (halving) on a failed evaluation, and on a
  * first trial whose residual exceeds 1e4 max(||R_k||, R_ref), also when the
@@ -299,7 +301,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
             int have_tangent = 0, first = 1, passes = 0, changing = 0, unsettled = 0;
             int frozen = 0, face_cycling = 0;
-            fin_contact_freeze_faces(m->contact, 0);
+            fin_model_freeze_pairing(m, 0);
             fin_assembly_info info;
             for (iteration = 1; iteration <= first - 1 + s->max_iterations; iteration++) {
                 if (!have_tangent) {
@@ -491,19 +493,18 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 } else
                     fin_verbose("  step %d t %.6g iteration %d: |R| %.3e |du| %.3e energy %.3e eta %.3g",
                                 step + 1, t_new, iteration, rnorm, dnorm, enorm, eta);
-                if (m->contact && !frozen) {
-                    /* pairs changing triangle at each of the last 3 updates: Newton is cycling
-                     * across a kink of the gap's gradient (a concave master); fix the triangles
-                     * for the rest of this attempt */
-                    fin_contact_stats cst;
-                    fin_contact_get_stats(m->contact, &cst);
-                    face_cycling = cst.face_switches > 0 ? face_cycling + 1 : 0;
+                if (!frozen) {
+                    /* pairs changing partner at each of the last 3 updates (contact triangles,
+                     * enforcement hits): Newton is cycling across a kink of the gap's gradient
+                     * (a concave master, a faceted target) or a jump between two sheets; fix
+                     * the partners for the rest of this attempt */
+                    face_cycling = fin_model_pairing_switches(m) > 0 ? face_cycling + 1 : 0;
                     if (face_cycling >= 3) {
-                        fin_contact_freeze_faces(m->contact, 1);
+                        fin_model_freeze_pairing(m, 1);
                         frozen = 1;
                         result->contact_freezes++;
-                        fin_verbose("  step %d t %.6g: contact triangles switching in each of the last "
-                                    "3 iterations: frozen for this attempt", step + 1, t_new);
+                        fin_verbose("  step %d t %.6g: contact triangles / target hits switching in each of "
+                                    "the last 3 iterations: frozen for this attempt", step + 1, t_new);
                     }
                 }
                 if (!isfinite(rnorm)) {
@@ -532,6 +533,13 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 if (dnorm <= s->displacement_tolerance * fmax(total, 1e-3 * qnorm) &&
                     (at_floor || enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref)) &&
                     (residual_ok || floor_reached)) {
+                    if (frozen && !m->contact) {
+                        /* converged with the hooks' partners fixed: accept (the next step
+                         * searches afresh) */
+                        fin_model_freeze_pairing(m, 0);
+                        frozen = 0;
+                        face_cycling = 0;
+                    }
                     if (m->contact) {
                         fin_contact_stats cst;
                         fin_contact_get_stats(m->contact, &cst);
@@ -541,7 +549,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                              * appears (a node reaching a face it had no pair with) is iterated
                              * on, a pair that only changes triangle is accepted as it is (its
                              * gap differs by the kink's second-order amount) */
-                            fin_contact_freeze_faces(m->contact, 0);
+                            fin_model_freeze_pairing(m, 0);
                             frozen = 0;
                             face_cycling = 0;
                             FIN_TRY(fin_model_update_contact(m, q));

@@ -5,6 +5,7 @@
 #include "log.h"
 #include "test.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -34,6 +35,38 @@ static int plane_target_create(plane_target *t, double height, double slope, int
     t->target.triangles = t->triangles;
     t->target.search_radius = radius;
     t->target.repulsive_only = 0;
+    t->target.frozen = 0;
+    return status;
+}
+
+/* Two horizontal sheets z = z_up and z = z_down (two triangles each, as a closed
+ * valve's target where two leaflets coapt). */
+typedef struct sheets_target {
+    double points[24];
+    int64_t triangles[12];
+    fin_bvh *bvh;
+    fin_enforce_target target;
+} sheets_target;
+
+static int sheets_target_create(sheets_target *t, double z_up, double z_down)
+{
+    const double corners[4][2] = {{-50, -50}, {50, -50}, {50, 50}, {-50, 50}};
+    for (int s = 0; s < 2; s++)
+        for (int k = 0; k < 4; k++) {
+            double *p = t->points + 3 * (4 * s + k);
+            p[0] = corners[k][0];
+            p[1] = corners[k][1];
+            p[2] = s == 0 ? z_up : z_down;
+        }
+    const int64_t tri[12] = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+    memcpy(t->triangles, tri, sizeof tri);
+    t->bvh = NULL;
+    int status = fin_bvh_create(8, t->points, 4, t->triangles, &t->bvh);
+    memset(&t->target, 0, sizeof t->target);
+    t->target.bvh = t->bvh;
+    t->target.points = t->points;
+    t->target.triangles = t->triangles;
+    t->target.search_radius = 5.0;
     return status;
 }
 
@@ -152,5 +185,68 @@ static void test_enforce_tangent_fd(void)
     fin_bvh_destroy(&t.bvh);
 }
 
-TEST_MAIN(TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
+/*
+ * Frozen hits (fin_enforce_target.frozen): a flat face between two target sheets,
+ * z = +0.3 and z = -0.5.  Unfrozen the nearer sheet is hit (gap +0.3); the face
+ * moved to z = -0.2 would hit the lower one (gap -0.3), frozen it keeps the upper
+ * triangle's plane (gap +0.5, exact), and the frozen tangent agrees with central
+ * differences there (nothing switches under the perturbations).  A Gauss point
+ * without a previous hit gets none while frozen.
+ */
+static void test_enforce_frozen_hits(void)
+{
+    sheets_target t;
+    TEST_OK(sheets_target_create(&t, 0.3, -0.5));
+    fin_enforce_point points[4];
+    for (int q = 0; q < 4; q++) {
+        memset(&points[q], 0, sizeof points[q]);
+        points[q].triangle = -1;
+    }
+    double f[12], K[144], x[12];
+    TEST_CHECK(fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL) == 4, "4 hits");
+    for (int q = 0; q < 4; q++)
+        TEST_CLOSE(points[q].gap, 0.3, 1e-14, 0, "the nearer sheet (round-off)");
+    int64_t upper = points[0].triangle;
+    TEST_CHECK(upper == 0 || upper == 1, "a triangle of the upper sheet: %lld", (long long)upper);
+    memcpy(x, flat_face, sizeof x);
+    for (int a = 0; a < 4; a++)
+        x[3 * a + 2] = -0.2;
+    fin_enforce_point unfrozen[4];
+    memcpy(unfrozen, points, sizeof unfrozen);
+    fin_enforce_face(&t.target, x, 2.0, unfrozen, f, NULL);
+    TEST_CLOSE(unfrozen[0].gap, -0.3, 1e-14, 0, "unfrozen: the lower sheet is nearer now");
+    t.target.frozen = 1;
+    TEST_CHECK(fin_enforce_face(&t.target, x, 2.0, points, f, K) == 4, "frozen: 4 hits");
+    for (int q = 0; q < 4; q++) {
+        TEST_CLOSE(points[q].gap, 0.5, 1e-14, 0, "frozen: the upper sheet's plane");
+        TEST_CHECK(points[q].triangle >= 0 && points[q].triangle <= 1, "frozen: upper triangle kept");
+    }
+    double max_k = 0;
+    for (int i = 0; i < 144; i++)
+        max_k = fmax(max_k, fabs(K[i]));
+    const double h = 1e-6;
+    double worst = 0;
+    for (int col = 0; col < 12; col++) {
+        double xp[12], xm[12], fp[12], fm[12];
+        memcpy(xp, x, sizeof xp);
+        memcpy(xm, x, sizeof xm);
+        xp[col] += h;
+        xm[col] -= h;
+        fin_enforce_point pp[4], pm[4];
+        memcpy(pp, points, sizeof pp);
+        memcpy(pm, points, sizeof pm);
+        fin_enforce_face(&t.target, xp, 2.0, pp, fp, NULL);
+        fin_enforce_face(&t.target, xm, 2.0, pm, fm, NULL);
+        for (int row = 0; row < 12; row++)
+            worst = fmax(worst, fabs(K[row * 12 + col] - (fp[row] - fm[row]) / (2 * h)));
+    }
+    /* as test_enforce_tangent_fd: 1e-6 of max |K| */
+    TEST_CHECK(worst <= 1e-6 * max_k, "frozen tangent vs central differences: %.3g (max |K| %.3g)", worst, max_k);
+    for (int q = 0; q < 4; q++)
+        points[q].triangle = -1;
+    TEST_CHECK(fin_enforce_face(&t.target, x, 2.0, points, f, NULL) == 0, "frozen without a previous hit: none");
+    fin_bvh_destroy(&t.bvh);
+}
+
+TEST_MAIN(TEST(test_enforce_frozen_hits), TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
           TEST(test_enforce_tangent_fd))
