@@ -150,10 +150,14 @@ static int run(const forward_ctrl *c)
     FIN_TRY(fin_setup_check_finite(out));
     FIN_TRY(fin_mesh_write(out, c->options.output_path, FIN_SPACE_LPS));
     if (contact_json)
-        fin_info("contact: area %.4g mm^2, coaptation length %.4g mm, min gap %.4g mm",
+        fin_info("contact: area %.4g mm^2, coaptation length %.4g mm, min gap %.4g mm; search %.3f s, "
+                 "assembly %.3f s (%.1f %% of the solve)",
                  json_real_value(json_object_get(contact_json, "contact_area")),
                  json_real_value(json_object_get(contact_json, "coaptation_length")),
-                 json_real_value(json_object_get(contact_json, "min_gap")));
+                 json_real_value(json_object_get(contact_json, "min_gap")),
+                 json_real_value(json_object_get(contact_json, "time_search")),
+                 json_real_value(json_object_get(contact_json, "time_assembly")),
+                 100.0 * json_real_value(json_object_get(totals, "contact_share_of_solve")));
     fin_info("converged: %zu steps, %ld iterations, %ld factorizations, %.3f s (assembly %.3f s, "
              "factorization %.3f s, solve %.3f s)",
              result.n_steps, result.total_iterations, result.solver.factorizations,
