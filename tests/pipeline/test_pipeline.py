@@ -109,6 +109,25 @@ def main():
         check(abs(walls["total"] - parts) <= 1e-9 * max(1.0, parts), "wall_s.total is not the sum of the steps")
         for f in ("e1.png", "bldm.png"):
             check(os.path.getsize(os.path.join(d, f)) > 1000, "%s missing or empty" % f)
+        check(s.get("warnings") == [] or s.get("enforcement", {}).get("al_converged") is False,
+              "warnings %r on a converged run" % s.get("warnings"))
+        # an enforcement whose augmentations did not converge: status ok, said in warnings
+        if s["enforce"] == "done":
+            w = os.path.join(runs, "tiny-warn")
+            shutil.copytree(d, w)
+            sj = json.load(open(os.path.join(w, "strain.json")))
+            sj["upstream"]["enforce"]["al_converged"] = False
+            sj["upstream"]["enforce"]["al_stop"] = "max_augmentations reached"
+            json.dump(sj, open(os.path.join(w, "strain.json"), "w"))
+            r = subprocess.run(["pipeline/summary", w, "--name", "tiny-warn", "--kind", "real", "--enforce", "yes",
+                                "--result", "enforced", "-o", os.path.join(w, "summary.json")],
+                               capture_output=True, text=True, env=clean_env())
+            sw = json.load(open(os.path.join(w, "summary.json"))) if r.returncode == 0 else {}
+            check(sw.get("status") == "ok" and sw.get("warnings") ==
+                  ["augmented Lagrangian not converged (max_augmentations reached)"] and "warning:" in r.stdout,
+                  "AL not converged: status %r, warnings %r, output %r" % (sw.get("status"), sw.get("warnings"),
+                                                                         r.stdout + r.stderr))
+            shutil.rmtree(w)
         # make -q: up to date after the run.
         check(make(runs, "-q", "CASE=" + case).returncode == 0, "make -q: not up to date after a run")
         # A newer FINESSE forward result redoes exactly the steps after it.
