@@ -13,7 +13,8 @@
  * Hausdorff distance come beside them.
  *
  * OUT: the FE surface at its current positions (points = X + u, the
- * displacement array dropped) with point arrays bldm, d_forward, d_backward,
+ * displacement array dropped, X kept as point array reference_position) with
+ * point arrays bldm, d_forward, d_backward,
  * distance_to_target (mm), the input's arrays and metadata, and this run's
  * settings, counts and times under metadata "bldm".
  * SUMMARY (JSON): bldm, d_forward, d_backward and distance (FE nodes to the
@@ -206,6 +207,14 @@ static int run(const bldm_ctrl *ctrl)
                     fe->n_points - r.fe_used_count);
 
     FIN_TRY(fin_mesh_copy(fe, &out));
+    if (fe_moved) {
+        /* the reference positions go along (point array reference_position): they tell
+         * finesse-render which side of the annulus is the atrium (the side the open
+         * leaflets do not hang to), which a closed, billowing valve no longer shows */
+        fin_array *ref = NULL;
+        FIN_TRY(fin_mesh_add_point_array(out, "reference_position", FIN_ARRAY_REAL, 3, &ref));
+        memcpy(ref->reals, fe->points, 3 * fe->n_points * sizeof *ref->reals);
+    }
     FIN_TRY(fin_mesh_set_points(out, fe->n_points, fe_x));
     fin_mesh_remove_point_array(out, "displacement");
     FIN_TRY(add_result_arrays(out, &r));

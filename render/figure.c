@@ -596,7 +596,10 @@ static int annulus_normal(const fin_mesh *mesh, const double *x, const double ar
      * +3.6 mm, free edges at -5 mm), which flipped the side views of a result. */
     int oriented = 0;
     if ((a || set) && count >= 3) {
-        const double *X = mesh->points;
+        /* the reference: the mesh's own points, or the reference_position array of a
+         * stage output that stores the deformed points (finesse-bldm) */
+        const fin_array *rp = fin_mesh_point_array(mesh, "reference_position");
+        const double *X = rp && rp->components == 3 && rp->type == FIN_ARRAY_REAL ? rp->reals : mesh->points;
         double all[3] = {0, 0, 0}, radius2 = 0.0, ref_mean[3] = {0, 0, 0};
         for (size_t p = 0; p < mesh->n_points; p++)
             for (int k = 0; k < 3; k++) {

@@ -103,8 +103,12 @@ static void test_bldm_stage(void)
     fin_array *b = fin_mesh_point_array(r, "bldm"), *d = fin_mesh_point_array(r, "distance_to_target");
     TEST_CHECK(b && d && fin_mesh_point_array(r, "d_forward") && fin_mesh_point_array(r, "d_backward"), "arrays");
     TEST_CHECK(!fin_mesh_point_array(r, "displacement"), "output is at the current positions");
+    fin_array *ref = fin_mesh_point_array(r, "reference_position");
+    TEST_CHECK(ref && ref->components == 3, "reference positions kept (reference_position)");
     for (size_t i = 0; i < r->n_points; i++) {
         TEST_CLOSE(r->points[3 * i + 2], 0.2, 1e-15, 0, "points = X + u");
+        if (ref)
+            TEST_CLOSE(ref->reals[3 * i + 2], 0.0, 0, 0, "reference_position = X (the grid at z = 0)");
         TEST_CLOSE(b->reals[i], 0.2, 1e-12, 0, "parallel planes 0.2 apart");
         TEST_CLOSE(d->reals[i], 0.2, 1e-12, 0, "parallel planes 0.2 apart");
     }
