@@ -27,8 +27,8 @@
  * time and the step lasts [enforce] duration, with the case's damping and
  * time steps (a static continuation of a closed TC2 stalled at 0.3 % of the
  * penalty ramp: the leaflets are too soft across the coaptation line for
- * load stepping); each augmentation is then a further [enforce] duration at
- * the full penalty.
+ * load stepping); each augmentation is then a further quarter of [enforce]
+ * duration at the full penalty (it only re-settles the state).
  *
  * Output: the reference mesh with "displacement" (from the reference,
  * diastolic mesh), "director", E1/E2 (core/strain.h), point arrays
@@ -176,6 +176,8 @@ static int run(const enforce_ctrl *c)
             dynamic.ramp_time = dynamic.dt_min; /* no ramp: full penalty from the first step */
         dynamic_pass = dynamic;
         dynamic_pass.ramp_time = dynamic.dt_min;
+        /* an augmentation only re-settles the state after a multiplier update */
+        dynamic_pass.end_time = 0.25 * dynamic.end_time;
         s.dynamic = &dynamic;
         fin_info("dynamic enforcement: %g ms, penalty ramped over %g ms", 1e3 * dynamic.end_time,
                  1e3 * dynamic.ramp_time);
