@@ -533,9 +533,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 if (dnorm <= s->displacement_tolerance * fmax(total, 1e-3 * qnorm) &&
                     (at_floor || enorm <= s->energy_tolerance * fmax(e0, 1e-6 * e_ref)) &&
                     (residual_ok || floor_reached)) {
-                    if (frozen && !m->contact) {
-                        /* converged with the hooks' partners fixed: accept (the next step
-                         * searches afresh) */
+                    /* converged with the partners fixed: release them (the hooks search
+                     * afresh at the next step) */
+                    int was_frozen = frozen;
+                    if (frozen) {
                         fin_model_freeze_pairing(m, 0);
                         frozen = 0;
                         face_cycling = 0;
@@ -544,14 +545,11 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                         fin_contact_stats cst;
                         fin_contact_get_stats(m->contact, &cst);
                         int settled = cst.activated + cst.deactivated == 0;
-                        if (frozen) {
-                            /* converged with the triangles fixed: search again; a pair that
-                             * appears (a node reaching a face it had no pair with) is iterated
-                             * on, a pair that only changes triangle is accepted as it is (its
-                             * gap differs by the kink's second-order amount) */
-                            fin_model_freeze_pairing(m, 0);
-                            frozen = 0;
-                            face_cycling = 0;
+                        if (was_frozen) {
+                            /* the contact searches again now: a pair that appears (a node
+                             * reaching a face it had no pair with) is iterated on, a pair that
+                             * only changes triangle is accepted as it is (its gap differs by
+                             * the kink's second-order amount) */
                             FIN_TRY(fin_model_update_contact(m, q));
                             fin_contact_get_stats(m->contact, &cst);
                             settled = cst.activated == 0;
