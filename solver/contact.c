@@ -56,6 +56,11 @@
  * as the state; within a converging Newton sequence it is fixed, so residual and
  * tangent stay consistent (the finite-difference tests hold).
  *
+ * Frozen triangles (fin_contact_freeze_faces, set by Newton when pairs change
+ * triangle in 3 iterations in a row): updates skip the search and evaluate each
+ * slot on the triangle it has; face_switches in the statistics counts the active
+ * pairs whose triangle changed in the last update.
+ *
  * Sandwiched nodes.  A slave keeps, per component, a second pair: the closest
  * triangle whose face shares no node with the closest one's face and whose closest
  * point lies on the other side of the slave (the two directions from the slave make
