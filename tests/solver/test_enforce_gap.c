@@ -72,6 +72,34 @@ static int sheets_target_create(sheets_target *t, double z_up, double z_down)
 
 static const double flat_face[12] = {0, 0, 0, 2.0, 0.1, 0, 2.2, 1.7, 0, -0.1, 1.5, 0};
 
+/* The largest |K - central differences of f| over the 12 x 12 entries at x (h = 1e-6:
+ * truncation ~1e-12), and max |K| in *max_k; each perturbed evaluation starts from a
+ * copy of the points' state (multipliers, and the hit triangles when frozen). */
+static double tangent_fd_error(const fin_enforce_target *target, const double x[12], double penalty,
+                               const fin_enforce_point points[4], const double K[144], double *max_k)
+{
+    const double h = 1e-6;
+    double worst = 0.0;
+    *max_k = 0.0;
+    for (int i = 0; i < 144; i++)
+        *max_k = fmax(*max_k, fabs(K[i]));
+    for (int col = 0; col < 12; col++) {
+        double xp[12], xm[12], fp[12], fm[12];
+        memcpy(xp, x, sizeof xp);
+        memcpy(xm, x, sizeof xm);
+        xp[col] += h;
+        xm[col] -= h;
+        fin_enforce_point pp[4], pm[4];
+        memcpy(pp, points, sizeof pp);
+        memcpy(pm, points, sizeof pm);
+        fin_enforce_face(target, xp, penalty, pp, fp, NULL);
+        fin_enforce_face(target, xm, penalty, pm, fm, NULL);
+        for (int row = 0; row < 12; row++)
+            worst = fmax(worst, fabs(K[row * 12 + col] - (fp[row] - fm[row]) / (2 * h)));
+    }
+    return worst;
+}
+
 /* Flat face under a parallel plane at distance 0.7: g = 0.7 everywhere, the
  * total force is eps g A along +z (closed form). */
 static void test_enforce_parallel_plane(void)
@@ -160,27 +188,10 @@ static void test_enforce_tangent_fd(void)
         }
         double f[12], K[144];
         TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
-        const double h = 1e-6;
-        double max_k = 0;
-        for (int i = 0; i < 144; i++)
-            max_k = fmax(max_k, fabs(K[i]));
-        for (int col = 0; col < 12; col++) {
-            double xp[12], xm[12], fp[12], fm[12];
-            memcpy(xp, x, sizeof xp);
-            memcpy(xm, x, sizeof xm);
-            xp[col] += h;
-            xm[col] -= h;
-            fin_enforce_point pp[4], pm[4];
-            memcpy(pp, points, sizeof pp);
-            memcpy(pm, points, sizeof pm);
-            fin_enforce_face(&t.target, xp, 3.0, pp, fp, NULL);
-            fin_enforce_face(&t.target, xm, 3.0, pm, fm, NULL);
-            for (int row = 0; row < 12; row++) {
-                double fd = (fp[row] - fm[row]) / (2 * h);
-                TEST_CLOSE(K[row * 12 + col], fd, 1e-6 * max_k, 0,
-                           "central differences, h = 1e-6: truncation ~1e-12, relative 1e-6 of max |K|");
-            }
-        }
+        double max_k, worst = tangent_fd_error(&t.target, x, 3.0, points, K, &max_k);
+        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
+        TEST_CHECK(worst <= 1e-6 * max_k, "trial %d: tangent vs central differences %.3g (max |K| %.3g)", trial,
+                   worst, max_k);
     }
     fin_bvh_destroy(&t.bvh);
 }
@@ -221,25 +232,7 @@ static void test_enforce_frozen_hits(void)
         TEST_CLOSE(points[q].gap, 0.5, 1e-14, 0, "frozen: the upper sheet's plane");
         TEST_CHECK(points[q].triangle >= 0 && points[q].triangle <= 1, "frozen: upper triangle kept");
     }
-    double max_k = 0;
-    for (int i = 0; i < 144; i++)
-        max_k = fmax(max_k, fabs(K[i]));
-    const double h = 1e-6;
-    double worst = 0;
-    for (int col = 0; col < 12; col++) {
-        double xp[12], xm[12], fp[12], fm[12];
-        memcpy(xp, x, sizeof xp);
-        memcpy(xm, x, sizeof xm);
-        xp[col] += h;
-        xm[col] -= h;
-        fin_enforce_point pp[4], pm[4];
-        memcpy(pp, points, sizeof pp);
-        memcpy(pm, points, sizeof pm);
-        fin_enforce_face(&t.target, xp, 2.0, pp, fp, NULL);
-        fin_enforce_face(&t.target, xm, 2.0, pm, fm, NULL);
-        for (int row = 0; row < 12; row++)
-            worst = fmax(worst, fabs(K[row * 12 + col] - (fp[row] - fm[row]) / (2 * h)));
-    }
+    double max_k, worst = tangent_fd_error(&t.target, x, 2.0, points, K, &max_k);
     /* as test_enforce_tangent_fd: 1e-6 of max |K| */
     TEST_CHECK(worst <= 1e-6 * max_k, "frozen tangent vs central differences: %.3g (max |K| %.3g)", worst, max_k);
     for (int q = 0; q < 4; q++)
