@@ -24,6 +24,16 @@
  * director dofs get the rotary inertia rho int (zeta - zeta0)^2 t^3 dzeta A =
  * rho t^3 (2/3 + 2 zeta0^2) A (t = h/2), the diagonal of the consistent
  * translation-director block (the coupling of offset nodes is dropped).
+ * Energy balance (fin_integrator.numerical_dissipation), per step with
+ * dq = q_{n+1} - q_n:
+ *     W += dq . (F_n + F_{n+1}) / 2,   D += dq . c M (v_n + v_{n+1}) / 2,
+ *     numerical = E_0 + W - (K + U + D),   K = v M v / 2, U the stored energy.
+ * For Newmark's rule dq = dt (v_n + v_{n+1}) / 2 and the change of K is
+ * exactly dq . M (a_n + a_{n+1}) / 2, so "numerical" is the trapezoidal
+ * error of the internal and contact forces against their potential (third
+ * order per step); generalized-alpha adds its dissipation of high
+ * frequencies (positive).  A negative value is energy the discretization
+ * created -- the check that contact does not inject energy.
  * Units: mm, N, s, so mass in tonne (1 g/cm^3 = 1e-9 tonne/mm^3).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
@@ -127,6 +137,7 @@ void fin_integrator_destroy(fin_integrator **p)
     fin_free(g->R_n);
     fin_free(g->v);
     fin_free(g->a);
+    fin_free(g->F_n);
     fin_free(g);
     *p = NULL;
 }
@@ -140,7 +151,7 @@ static void gather(const fin_model *m, const double *q, double *out)
 }
 
 int fin_integrator_create(const fin_model *m, const fin_dynamic_settings *s, const double *R0,
-                          fin_integrator **out)
+                          double stored0, fin_integrator **out)
 {
     int status = FIN_OK;
     size_t n = m->n_eq;
@@ -178,6 +189,16 @@ int fin_integrator_create(const fin_model *m, const fin_dynamic_settings *s, con
         g->a_n[i] = -R0[i] / g->mass[i] - g->rayleigh_alpha * g->v_n[i];
     memcpy(g->v, g->v_n, n * sizeof *g->v);
     memcpy(g->a, g->a_n, n * sizeof *g->a);
+    if (m->external_force) {
+        g->F_n = fin_malloc(bytes);
+        if (!g->F_n) {
+            status = fin_error(FIN_ERR_MEMORY, "dynamic analysis: out of memory (%zu equations)", n);
+            goto cleanup;
+        }
+        memcpy(g->F_n, m->external_force, n * sizeof *g->F_n);
+    }
+    g->stored_energy = stored0;
+    g->initial_energy = stored0 + fin_integrator_kinetic_energy(g);
     *out = g;
     g = NULL;
 cleanup:
@@ -231,14 +252,32 @@ void fin_integrator_effective(fin_integrator *g, const fin_model *m, const doubl
     }
 }
 
-void fin_integrator_accept(fin_integrator *g, const fin_model *m, const double *q, const double *R_static)
+void fin_integrator_accept(fin_integrator *g, const fin_model *m, const double *q, const double *R_static,
+                           const double *F_static, double stored)
 {
     /* v, a of the end state (recomputed: the last evaluation may have been a rejected trial) */
     fin_integrator_effective(g, m, q, NULL, NULL);
+    double work = 0.0, damping = 0.0;
+    for (size_t i = 0; i < 6 * m->n_nodes; i++) {
+        int64_t k = m->eq[i];
+        if (k < 0)
+            continue;
+        double dq = q[i] - g->q_n[k];
+        if (g->F_n && F_static)
+            work += 0.5 * dq * (g->F_n[k] + F_static[k]);
+        damping += 0.5 * dq * g->rayleigh_alpha * g->mass[k] * (g->v_n[k] + g->v[k]);
+    }
+    g->external_work += work;
+    g->damping_work += damping;
+    g->stored_energy = stored;
+    if (g->F_n && F_static)
+        memcpy(g->F_n, F_static, g->n_eq * sizeof *g->F_n);
     memcpy(g->v_n, g->v, g->n_eq * sizeof *g->v_n);
     memcpy(g->a_n, g->a, g->n_eq * sizeof *g->a_n);
     memcpy(g->R_n, R_static, g->n_eq * sizeof *g->R_n);
     gather(m, q, g->q_n);
+    g->numerical_dissipation = g->initial_energy + g->external_work -
+                               (fin_integrator_kinetic_energy(g) + stored + g->damping_work);
 }
 
 double fin_integrator_force_scale(const fin_integrator *g, const fin_model *m, const double *q)

@@ -40,6 +40,16 @@ typedef struct fin_integrator {
     double *R_n;        /* static residual at the start of the step */
     double *v, *a;      /* at the end of the step (from the last effective evaluation) */
     double dt;          /* s, the current step */
+    /* Energy balance (N mm) from the start of the run to the accepted state:
+     *   initial + external_work = kinetic + stored + damping_work + numerical,
+     * external_work by the trapezoidal rule over each step's displacement of the
+     * forces without a potential (model->external_force: pressure, CEF, hooks),
+     * damping_work likewise of the Rayleigh force c M v; numerical is what the
+     * time integration dissipated (>= 0 up to its discretization error; < 0 is
+     * energy created, e.g. by contact).  Without a tracked external force
+     * (F_n NULL) external_work stays 0. */
+    double *F_n;        /* n_eq external force at the start of the step, or NULL */
+    double initial_energy, external_work, damping_work, stored_energy, numerical_dissipation;
 } fin_integrator;
 
 /** Chung-Hulbert parameters: alpha_m = (2 rho - 1)/(rho + 1), alpha_f = rho/(rho + 1),
@@ -59,10 +69,12 @@ int fin_dynamics_lumped_mass(const fin_model *model, double density, double *mas
 /**
  * Create the integrator at the model's current state with the static
  * residual @p R0 there (n_eq; the initial acceleration solves M a0 = -R0 -
- * damping, so a loaded state at rest starts accelerating consistently).
+ * damping, so a loaded state at rest starts accelerating consistently), its
+ * stored energy @p stored0 (N mm) and, when the model tracks them, the
+ * external forces of that same assembly (model->external_force).
  */
 int fin_integrator_create(const fin_model *model, const fin_dynamic_settings *settings,
-                          const double *R0, fin_integrator **out);
+                          const double *R0, double stored0, fin_integrator **out);
 void fin_integrator_destroy(fin_integrator **integrator);
 
 /** Begin a step of size dt (s) from the accepted state; @p q is the full 6n state. */
@@ -79,9 +91,13 @@ void fin_integrator_predict(const fin_integrator *integrator, const fin_model *m
 void fin_integrator_effective(fin_integrator *integrator, const fin_model *model, const double *q,
                               double *R, fin_sparse *K);
 
-/** Accept the step ending at @p q (6n) with static residual @p R_static (n_eq). */
+/**
+ * Accept the step ending at @p q (6n) with static residual @p R_static (n_eq),
+ * external force @p F_static (n_eq, from the same assembly; NULL when not
+ * tracked) and stored energy @p stored (N mm); updates the energy balance.
+ */
 void fin_integrator_accept(fin_integrator *integrator, const fin_model *model, const double *q,
-                           const double *R_static);
+                           const double *R_static, const double *F_static, double stored);
 
 /**
  * Scale of the inertia forces at trial state @p q (6n): ||M (|q| + |q_n| +

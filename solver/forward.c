@@ -158,6 +158,19 @@ static int run(const forward_ctrl *c)
                  json_real_value(json_object_get(contact_json, "time_search")),
                  json_real_value(json_object_get(contact_json, "time_assembly")),
                  100.0 * json_real_value(json_object_get(totals, "contact_share_of_solve")));
+    json_t *balance = json_object_get(totals, "energy_balance");
+    if (balance)
+        fin_info("energy: work of the loads %.4g N mm = kinetic %.3g + stored %.4g + damping %.4g + "
+                 "integrator %.3g (%.2g of it; most created at any step %.2g)%s",
+                 json_real_value(json_object_get(balance, "external_work")),
+                 json_real_value(json_object_get(balance, "kinetic_energy")),
+                 json_real_value(json_object_get(balance, "stored_energy")),
+                 json_real_value(json_object_get(balance, "damping_work")),
+                 json_real_value(json_object_get(balance, "numerical_dissipation")),
+                 json_real_value(json_object_get(balance, "relative_numerical_dissipation")),
+                 json_real_value(json_object_get(balance, "relative_energy_created")),
+                 json_is_true(json_object_get(balance, "prescribed_motion"))
+                     ? " (the work of the prescribed annulus motion is not counted)" : "");
     fin_info("converged: %zu steps, %ld iterations, %ld factorizations, %.3f s (assembly %.3f s, "
              "factorization %.3f s, solve %.3f s)",
              result.n_steps, result.total_iterations, result.solver.factorizations,

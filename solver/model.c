@@ -142,6 +142,8 @@ void fin_model_destroy(fin_model **model)
     fin_free(m->pressure_on);
     fin_free(m->force);
     fin_free(m->springs);
+    fin_free(m->external_force);
+    fin_free(m->hook_scratch);
     fin_contact_destroy(&m->contact);
     fin_free(m->contact_x);
     fin_sparse_destroy(&m->K);
@@ -371,6 +373,18 @@ void fin_model_freeze_pairing(fin_model *model, int on)
             model->hooks[k].freeze(model->hooks[k].context, on);
 }
 
+int fin_model_track_external_force(fin_model *model)
+{
+    if (model->external_force)
+        return FIN_OK;
+    model->external_force = fin_calloc(model->n_eq + 1, sizeof *model->external_force);
+    model->hook_scratch = fin_calloc(model->n_eq + 1, sizeof *model->hook_scratch);
+    if (!model->external_force || !model->hook_scratch)
+        return fin_error(FIN_ERR_MEMORY, "model: out of memory for the work bookkeeping (%zu equations)",
+                         model->n_eq);
+    return FIN_OK;
+}
+
 int fin_model_assemble(fin_model *model, const double *state, double lambda, double *R,
                        int tangent, double *energy, fin_assembly_info *info)
 {
@@ -398,8 +412,11 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
             return status;
         }
     }
+    double *fx = R ? m->external_force : NULL; /* the work bookkeeping's forces */
     if (R)
         memset(R, 0, m->n_eq * sizeof *R);
+    if (fx)
+        memset(fx, 0, m->n_eq * sizeof *fx);
     if (tangent)
         fin_sparse_zero(m->K);
     /* auto: one thread for small models, where the fork/join and the spinning
@@ -451,6 +468,15 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                 if (R)
                     for (int i = 0; i < 12; i++)
                         fe[i] -= fp[i];
+                if (fx) {
+                    int64_t eqp[24];
+                    element_equations(m, e, eqp);
+                    for (int i = 0; i < 12; i++)
+                        if (eqp[i] >= 0) {
+#pragma omp atomic
+                            fx[eqp[i]] += fp[i];
+                        }
+                }
                 if (tangent)
                     for (int i = 0; i < 12; i++)
                         for (int j = 0; j < 12; j++)
@@ -488,8 +514,11 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
     if (status == FIN_OK) {
         if (m->force && R)
             for (size_t i = 0; i < 6 * m->n_nodes; i++)
-                if (m->eq[i] >= 0)
+                if (m->eq[i] >= 0) {
                     R[m->eq[i]] -= lambda * m->force[i];
+                    if (fx)
+                        fx[m->eq[i]] += lambda * m->force[i];
+                }
         for (size_t s = 0; s < m->n_springs && status == FIN_OK; s++) {
             const fin_model_spring *sp = &m->springs[s];
             double xa[3], xb[3], fa[3], Ks[9], Kb[36];
@@ -504,6 +533,10 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                     eq[3 + k] = m->eq[6 * sp->node_b + k];
             }
             fin_spring_evaluate(&sp->law, sp->rest_length, xa, xb, fa, Ks);
+            double d2 = 0.0;
+            for (int k = 0; k < 3; k++)
+                d2 += (xb[k] - xa[k]) * (xb[k] - xa[k]);
+            total_energy += sp->rest_length * fin_spring_law_energy(&sp->law, sqrt(d2) / sp->rest_length);
             if (R)
                 for (int k = 0; k < 3; k++) {
                     if (eq[k] >= 0)
@@ -532,8 +565,13 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
         m->contact_energy = ec;
         total_energy += ec;
     }
+    if (fx && m->n_hooks > 0)
+        memcpy(m->hook_scratch, R, m->n_eq * sizeof *R);
     for (size_t h = 0; h < m->n_hooks && status == FIN_OK; h++)
         status = m->hooks[h].assemble(m->hooks[h].context, m, state, time, R, tangent);
+    if (fx && m->n_hooks > 0) /* a hook's residual is minus its force */
+        for (size_t i = 0; i < m->n_eq; i++)
+            fx[i] -= R[i] - m->hook_scratch[i];
     if (energy)
         *energy = total_energy;
     if (info) {

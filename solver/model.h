@@ -104,6 +104,13 @@ typedef struct fin_model {
     double *contact_x;     /* 3n current positions handed to the contact search */
     double contact_energy; /* N mm, at the last assembly */
     long contact_rebuilds; /* tangent pattern rebuilds for a new contact pair set */
+    /* Work bookkeeping (fin_model_track_external_force): the forces of the last
+     * assembly with a residual that have no potential in the stored energy --
+     * follower pressure, nodal forces (CEF), hooks -- as forces on the body
+     * (n_eq, so R = f_internal + f_contact - f_springs - external_force); NULL
+     * when not tracked.  hook_scratch: R before the hooks (n_eq). */
+    double *external_force;
+    double *hook_scratch;
     /* counters */
     long assemblies;
     double seconds_assembly;
@@ -146,6 +153,12 @@ void fin_model_set_hook_pairing(fin_model *model, fin_model_hook_switches_fn swi
  * their activity but changed triangle, and the hooks' switches.
  */
 long fin_model_pairing_switches(const fin_model *model);
+/**
+ * Keep model->external_force from now on (after fin_model_finalize): the
+ * dynamic analysis integrates its work for the energy balance.
+ */
+int fin_model_track_external_force(fin_model *model);
+
 /** Fix (on = 1) or release every partner choice: contact triangles and hooks. */
 void fin_model_freeze_pairing(fin_model *model, int on);
 
@@ -172,8 +185,9 @@ void fin_model_apply_constraints(const fin_model *model, double *state, double l
 
 /**
  * Assemble at @p state and load factor @p lambda: residual R (n_eq, may be
- * NULL), tangent into model->K if @p tangent, and the stored energy (N mm,
- * may be NULL).  EAS parameters start from model->alpha and go to
+ * NULL), tangent into model->K if @p tangent, and the stored energy (N mm:
+ * shells, chordae springs and contact; may be NULL).  With R and a tracked
+ * external force, model->external_force too.  EAS parameters start from model->alpha and go to
  * model->alpha_trial.  A failing element (inverted, material out of range)
  * gives FIN_ERR_NUMERIC with no message; info names it.
  */

@@ -168,16 +168,19 @@ static double load_factor(const fin_newton_settings *s, double t)
 
 /* One evaluation at state q and time t: the static residual (and tangent into
  * model->K), kept in R_static (may be NULL) and turned into the effective
- * dynamic one in R when an integrator is given. */
+ * dynamic one in R when an integrator is given; the external forces of the
+ * work bookkeeping go to F_static (may be NULL). */
 static int evaluate(fin_model *m, const fin_newton_settings *s, fin_integrator *integrator,
-                    const double *q, double t, double *R, double *R_static, int tangent,
-                    double *energy, fin_assembly_info *info)
+                    const double *q, double t, double *R, double *R_static, double *F_static,
+                    int tangent, double *energy, fin_assembly_info *info)
 {
     int st = fin_model_assemble(m, q, load_factor(s, t), R, tangent, energy, info);
     if (st != FIN_OK || !integrator)
         return st;
     if (R_static)
         memcpy(R_static, R, m->n_eq * sizeof *R);
+    if (F_static && m->external_force)
+        memcpy(F_static, m->external_force, m->n_eq * sizeof *F_static);
     fin_integrator_effective(integrator, m, q, R, tangent ? m->K : NULL);
     /* the residual's round-off floor includes that of the inertia forces */
     info->force_scale = hypot(info->force_scale, fin_integrator_force_scale(integrator, m, q));
@@ -202,6 +205,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
     double *start = NULL, *q = NULL, *trial = NULL, *R = NULL, *Rt = NULL, *du = NULL;
     double *alpha_start = NULL, *previous = NULL, dt_previous = 0.0;
     double *Rs = NULL, *Rst = NULL; /* static residuals (dynamic analysis) */
+    double *Fs = NULL, *Fst = NULL; /* and the external forces of the same assemblies */
     int have_previous = 0;
     fin_linear_solver *solver = NULL;
     fin_integrator *integrator = NULL;
@@ -239,7 +243,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
     previous = fin_malloc(nd * sizeof *previous);
     Rs = fin_malloc((ne + 1) * sizeof *Rs);
     Rst = fin_malloc((ne + 1) * sizeof *Rst);
-    if (!previous || !start || !q || !trial || !R || !Rt || !du || !alpha_start || !Rs || !Rst) {
+    Fs = fin_calloc(ne + 1, sizeof *Fs);
+    Fst = fin_calloc(ne + 1, sizeof *Fst);
+    if (!previous || !start || !q || !trial || !R || !Rt || !du || !alpha_start || !Rs || !Rst || !Fs ||
+        !Fst) {
         status = fin_error(FIN_ERR_MEMORY, "newton: out of memory (%zu equations)", ne);
         goto cleanup;
     }
@@ -256,6 +263,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         }
         dt = fmin(fmax(dt, min_step), max_step);
         fin_model_apply_constraints(m, start, load_factor(s, 0.0));
+        FIN_TRY(fin_model_track_external_force(m)); /* for the energy balance */
         fin_assembly_info info0;
         if (fin_model_assemble(m, start, load_factor(s, 0.0), Rs, 0, &stored_energy, &info0) != FIN_OK) {
             status = fin_error(FIN_ERR_NUMERIC, "dynamic analysis: the initial state cannot be evaluated "
@@ -263,7 +271,8 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                                (long long)info0.failed_element);
             goto cleanup;
         }
-        FIN_TRY(fin_integrator_create(m, dyn, Rs, &integrator));
+        FIN_TRY(fin_integrator_create(m, dyn, Rs, stored_energy, &integrator));
+        memcpy(Fs, m->external_force, ne * sizeof *Fs);
     }
     const double t_tolerance = 1e-12 * t_end;
 
@@ -305,7 +314,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             fin_assembly_info info;
             for (iteration = 1; iteration <= first - 1 + s->max_iterations; iteration++) {
                 if (!have_tangent) {
-                    int st = evaluate(m, s, integrator, q, t_new, R, Rs, 1, &stored_energy, &info);
+                    int st = evaluate(m, s, integrator, q, t_new, R, Rs, Fs, 1, &stored_energy, &info);
                     worst = info.failed_element >= 0 ? info.failed_element : info.worst_element;
                     if (st != FIN_OK) {
                         snprintf(reason, sizeof reason, "element %lld failed (inverted or material out of range)",
@@ -372,7 +381,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     if (s->director_predictor && iteration == first && first == 1)
                         FIN_TRY(fin_model_predict_directors(m, trial));
                     int want_tangent = evaluations == 0;
-                    int st = evaluate(m, s, integrator, trial, t_new, Rt, Rst, want_tangent,
+                    int st = evaluate(m, s, integrator, trial, t_new, Rt, Rst, Fst, want_tangent,
                                       &trial_energy, &info);
                     evaluations++;
                     /* an update that multiplies the residual by 1e4 (and exceeds 1e4 times the
@@ -451,8 +460,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 have_tangent = evaluations == 1;
                 memcpy(q, trial, nd * sizeof *q);
                 memcpy(R, Rt, ne * sizeof *R);
-                if (integrator)
+                if (integrator) {
                     memcpy(Rs, Rst, ne * sizeof *Rs);
+                    memcpy(Fs, Fst, ne * sizeof *Fs);
+                }
                 stored_energy = trial_energy;
                 worst = info.worst_element;
                 rnorm = norm2(ne, R);
@@ -641,7 +652,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         /* accepted */
         R_ref = fmax(R_ref, R_step);
         if (integrator)
-            fin_integrator_accept(integrator, m, q, Rs);
+            fin_integrator_accept(integrator, m, q, Rs, Fs, stored_energy);
         memcpy(previous, start, nd * sizeof *previous);
         have_previous = 1;
         dt_previous = dt;
@@ -651,7 +662,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         step++;
         fin_step_record record = {t, dt, iteration, cuts, rnorm, enorm, dnorm, omp_get_wtime() - step_begin,
                                   integrator ? stored_energy : 0.0,
-                                  integrator ? fin_integrator_kinetic_energy(integrator) : 0.0};
+                                  integrator ? fin_integrator_kinetic_energy(integrator) : 0.0,
+                                  integrator ? integrator->external_work : 0.0,
+                                  integrator ? integrator->damping_work : 0.0,
+                                  integrator ? integrator->numerical_dissipation : 0.0};
         FIN_TRY(fin_newton_record_step(result, &cap_steps, &record));
         fin_progress("step %d: t %.4g dt %.3g, %d iterations, |R| %.2e", step, t, dt, iteration,
                      rnorm);
@@ -694,6 +708,8 @@ cleanup:
     fin_integrator_destroy(&integrator);
     fin_free(Rs);
     fin_free(Rst);
+    fin_free(Fs);
+    fin_free(Fst);
     fin_free(start);
     fin_free(q);
     fin_free(trial);

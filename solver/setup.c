@@ -464,6 +464,9 @@ json_t *fin_setup_history_json(const fin_newton_result *result)
             json_t *last = json_array_get(steps, json_array_size(steps) - 1);
             json_object_set_new(last, "stored_energy", json_real(r->stored_energy));
             json_object_set_new(last, "kinetic_energy", json_real(r->kinetic_energy));
+            json_object_set_new(last, "external_work", json_real(r->external_work));
+            json_object_set_new(last, "damping_work", json_real(r->damping_work));
+            json_object_set_new(last, "numerical_dissipation", json_real(r->numerical_dissipation));
         }
     }
     return steps;
@@ -486,6 +489,34 @@ json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *
     json_object_set_new(totals, "linear_solver",
                         json_string(result->solver.last_method ? result->solver.last_method : ""));
     json_object_set_new(totals, "equations", json_integer((json_int_t)model->n_eq));
+    const fin_step_record *last = result->n_steps ? &result->steps[result->n_steps - 1] : NULL;
+    if (last && (last->kinetic_energy > 0.0 || last->stored_energy > 0.0 || last->external_work != 0.0)) {
+        /* dynamic: the energy balance (dynamics.h); the work of prescribed motion
+         * (reactions at moving constrained dofs) is not in it */
+        int moving = 0;
+        double created = 0.0;
+        for (size_t i = 0; i < 6 * model->n_nodes; i++)
+            if (model->eq[i] < 0 && model->prescribed[i] != 0.0)
+                moving = 1;
+        for (size_t i = 0; i < result->n_steps; i++)
+            created = fmin(created, result->steps[i].numerical_dissipation);
+        double initial = last->kinetic_energy + last->stored_energy + last->damping_work +
+                         last->numerical_dissipation - last->external_work;
+        double scale = fmax(fabs(last->external_work), fabs(initial));
+        json_t *b = json_object();
+        json_object_set_new(b, "initial_energy", json_real(initial));
+        json_object_set_new(b, "external_work", json_real(last->external_work));
+        json_object_set_new(b, "kinetic_energy", json_real(last->kinetic_energy));
+        json_object_set_new(b, "stored_energy", json_real(last->stored_energy));
+        json_object_set_new(b, "damping_work", json_real(last->damping_work));
+        json_object_set_new(b, "numerical_dissipation", json_real(last->numerical_dissipation));
+        json_object_set_new(b, "numerical_dissipation_min", json_real(created));
+        json_object_set_new(b, "relative_numerical_dissipation",
+                            json_real(scale > 0.0 ? last->numerical_dissipation / scale : 0.0));
+        json_object_set_new(b, "relative_energy_created", json_real(scale > 0.0 ? -created / scale : 0.0));
+        json_object_set_new(b, "prescribed_motion", json_boolean(moving));
+        json_object_set_new(totals, "energy_balance", b);
+    }
     if (model->contact) {
         fin_contact_stats st;
         fin_contact_get_stats(model->contact, &st);

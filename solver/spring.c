@@ -66,6 +66,20 @@ void fin_spring_law_evaluate(const fin_spring_law *law, double stretch, double *
         *dforce_dstretch = df;
 }
 
+double fin_spring_law_energy(const fin_spring_law *law, double stretch)
+{
+    double s0 = law->stretch_slack, s1 = law->stretch_taut, F = law->force_taut;
+    double width = s1 - s0;
+    if (stretch <= s0)
+        return 0.0;
+    if (stretch < s1) {
+        double t = (stretch - s0) / width;
+        return F * t * t * t * width / 3.0;
+    }
+    double k = 2.0 * F / width, e = stretch - s1;
+    return F * width / 3.0 + F * e + 0.5 * k * e * e;
+}
+
 void fin_spring_evaluate(const fin_spring_law *law, double rest_length, const double xa[3],
                          const double xb[3], double force_a[3], double K[9])
 {

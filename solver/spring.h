@@ -24,6 +24,13 @@ void fin_spring_law_evaluate(const fin_spring_law *law, double stretch, double *
                              double *dforce_dstretch);
 
 /**
+ * Integral of the force over the stretch, int_0^stretch f ds (N): the spring's
+ * energy is rest_length times it (N mm).  Toe F t^3 w / 3 (t = (s - s_slack)/w,
+ * w = s_taut - s_slack), then F w / 3 + F (s - s_taut) + k (s - s_taut)^2 / 2.
+ */
+double fin_spring_law_energy(const fin_spring_law *law, double stretch);
+
+/**
  * One spring of rest length L0 between points a and b: the force on a
  * (f_b = -f_a) and K = d f_a / d x_a (3x3 row-major; d f_a / d x_b = -K).
  * Energy-consistent: f_a = -dPhi/dx_a.  A slack spring gives zeros.

@@ -15,7 +15,12 @@
  *  - contact area and the coaptation length along the free edge are reported
  *    and positive;
  *  - the run ends at rest: kinetic energy below 1e-3 of the stored energy
- *    (a quasi-static end state, not a snapshot of an oscillation).
+ *    (a quasi-static end state, not a snapshot of an oscillation);
+ *  - work balance (dynamics.h): the work of the pressure equals kinetic +
+ *    stored (shells, chordae, contact) + damping work + what the integrator
+ *    dissipated, and that last term is never negative beyond 1e-4 of the
+ *    work at any step (contact does not inject energy) and below 1e-2 of it
+ *    at the end (measured: 3e-10 and 6e-5).
  */
 #include "log.h"
 #include "mesh.h"
@@ -106,6 +111,20 @@ static void test_tc2_closes(void)
     double ke = json_real_value(json_object_get(last, "kinetic_energy"));
     double se = json_real_value(json_object_get(last, "stored_energy"));
     TEST_CHECK(se > 0.0 && ke <= 1e-3 * se, "at rest at the end: kinetic %.3g, stored %.3g N mm", ke, se);
+    json_t *bal = json_object_get(json_object_get(fw, "totals"), "energy_balance");
+    TEST_CHECK(json_is_object(bal), "energy balance in the metadata");
+    double work = json_real_value(json_object_get(bal, "external_work"));
+    double damping = json_real_value(json_object_get(bal, "damping_work"));
+    double created = json_real_value(json_object_get(bal, "relative_energy_created"));
+    double lost = json_real_value(json_object_get(bal, "relative_numerical_dissipation"));
+    TEST_CHECK(work > 0.0 && damping > 0.0 && damping < work, "the pressure does work %.4g N mm, damping takes %.4g",
+               work, damping);
+    /* created energy: measured 3e-10 of the work; the bound 1e-4 leaves room for
+     * the trapezoidal error of the balance's terms (4e-4 of the work on the
+     * undamped disc of test_dynamics, damped here), while a contact force that
+     * pushed harder than its potential would create energy at every impact */
+    TEST_CHECK(created <= 1e-4, "no energy created: at most %.2g of the work at any step (bound 1e-4)", created);
+    TEST_CHECK(fabs(lost) <= 1e-2, "the balance closes: integrator term %.2g of the work (bound 1e-2)", lost);
     if (getenv("FINESSE_TEST_VERBOSE"))
         fprintf(stderr,
                 "tc2 closed: free edges within %.3f mm of the line (open %.3f), smallest y2 - y1 %.4f mm over %zu "

@@ -10,7 +10,14 @@
  *  - a plate thrown at a fixed plate bounces off it: with contact the total
  *    energy (kinetic + strain + contact) never exceeds the initial one;
  *  - a pressurised clamped disc with mass-proportional damping settles on
- *    the static solution.
+ *    the static solution;
+ *  - the work balance initial + W = kinetic + stored + damping + numerical
+ *    (dynamics.h) on that disc loaded by every kind of force the model has
+ *    (follower pressure, a nodal force, a hook's force, a chordae spring):
+ *    with Newmark and no damping "numerical" is the trapezoidal error and
+ *    falls at second order with dt; with damping and generalized-alpha it
+ *    is >= 0 (never energy created), and the settled disc's stored energy
+ *    equals W - D - numerical.
  */
 #include "dynamics.h"
 #include "log.h"
@@ -283,5 +290,163 @@ static void test_damped_disc_settles(void)
     TEST_CLOSE(wd, ws, 0, 1e-4, "damped dynamic run ends at the static apex (relative 1e-4)");
 }
 
+/* A hook that pulls one node with a constant force ramped by the load factor
+ * (like a CEF): R -= lambda f. */
+typedef struct pull_hook {
+    int64_t node;
+    double force[3];
+} pull_hook;
+
+static int pull_assemble(void *context, const fin_model *model, const double *state, double time, double *R,
+                         int tangent)
+{
+    (void)state;
+    (void)tangent;
+    const pull_hook *p = context;
+    if (R)
+        for (int k = 0; k < 3; k++) {
+            int64_t q = model->eq[6 * p->node + k];
+            if (q >= 0)
+                R[q] -= fmin(time, 1.0) * p->force[k];
+        }
+    return FIN_OK;
+}
+
+typedef struct balance_run {
+    double W, D, K, U, numerical, numerical_min, D_from_kinetic;
+    size_t steps;
+} balance_run;
+
+/* The clamped disc of disc_apex under pressure, plus (when @p all_loads) a
+ * nodal force and a hook force on two off-centre nodes and a chordae spring
+ * from the apex to a point below; dynamic run with the given integrator,
+ * damping and step.  The balance from the last step record. */
+static void balance(int newmark, double rho_inf, double damping, double dt, double end_time, int all_loads,
+                    balance_run *out)
+{
+    const double R = 5.0, h = 0.2, p = 0.002;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_result r;
+    memset(&r, 0, sizeof r);
+    memset(out, 0, sizeof *out);
+    TEST_OK(test_mesh_disc(R, 4, 4, 0, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
+    mat.mu = 1.0; /* MPa: stiff enough that the undamped disc stays in the moderately nonlinear range */
+    mat.lambda = 1.0;
+    TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
+    model->pressure = p;
+    size_t apex = 0, off1 = 0, off2 = 0;
+    double best = INFINITY, best1 = INFINITY, best2 = INFINITY;
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        const double *x = mesh->points + 3 * a;
+        double rr = hypot(x[0], x[1]);
+        if (rr > R - 1e-9)
+            for (int k = 0; k < 3; k++)
+                fin_model_fix(model, a, k, 0.0);
+        if (rr < best) {
+            best = rr;
+            apex = a;
+        }
+        double d1 = hypot(x[0] - 2.0, x[1]), d2 = hypot(x[0] + 2.0, x[1] - 1.0);
+        if (d1 < best1) {
+            best1 = d1;
+            off1 = a;
+        }
+        if (d2 < best2) {
+            best2 = d2;
+            off2 = a;
+        }
+    }
+    pull_hook hook = {(int64_t)off2, {0.0, 0.0, -0.002}};
+    if (all_loads) {
+        model->force = calloc(6 * model->n_nodes, sizeof *model->force);
+        model->force[6 * off1 + 2] = 0.002;  /* N, up with the pressure */
+        model->force[6 * off1 + 0] = 0.001; /* and sideways */
+        fin_model_spring sp = {(int64_t)apex, -1, {0.0, 0.0, -10.0}, 10.0 / 1.02, {0.005, 1.0, 1.05}};
+        TEST_OK(fin_model_add_spring(model, &sp)); /* taut from the start, stretched further as the apex rises */
+        TEST_OK(fin_model_add_hook(model, pull_assemble, &hook, 0));
+    }
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    s.displacement_tolerance = 1e-10; /* the balance is of the discrete equations: solve them tightly */
+    s.residual_tolerance = 1e-10;
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    dyn.end_time = end_time;
+    dyn.ramp_time = 0.05;
+    dyn.dt_initial = dyn.dt_max = dt;
+    dyn.dt_min = dt * 1e-3;
+    dyn.newmark = newmark;
+    dyn.rho_inf = rho_inf;
+    /* 1e-5 tonne/mm^3 (1e4 times tissue): the disc's vibration then has periods of
+     * ~10 ms that dt 1-2 ms resolves (Newmark's energy behaviour needs that; with
+     * 1e-9 and these steps the undamped disc inverts its elements) */
+    dyn.density = 1e-5;
+    dyn.rayleigh_alpha = damping;
+    s.dynamic = &dyn;
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    const fin_step_record *last = &r.steps[r.n_steps - 1];
+    out->W = last->external_work;
+    out->D = last->damping_work;
+    out->K = last->kinetic_energy;
+    out->U = last->stored_energy;
+    out->numerical = last->numerical_dissipation;
+    out->numerical_min = 0.0;
+    for (size_t k = 0; k < r.n_steps; k++)
+        out->numerical_min = fmin(out->numerical_min, r.steps[k].numerical_dissipation);
+    out->steps = r.n_steps;
+    /* mass-proportional damping dissipates 2 c K per unit time: the trapezoid of
+     * the kinetic-energy history, independent of dynamics.c's dq . c M v sum */
+    double k_prev = 0.0, t_prev = 0.0; /* the disc starts at rest */
+    for (size_t k = 0; k < r.n_steps; k++) {
+        out->D_from_kinetic += damping * (k_prev + r.steps[k].kinetic_energy) * (r.steps[k].time - t_prev);
+        k_prev = r.steps[k].kinetic_energy;
+        t_prev = r.steps[k].time;
+    }
+    if (getenv("FINESSE_TEST_VERBOSE"))
+        printf("balance newmark %d rho %.2f c %g dt %g loads %d: W %.6g D %.6g K %.6g U %.6g numerical %.3g "
+               "(min %.3g), %zu steps; D from 2cK %.6g\n", newmark, rho_inf, damping, dt, all_loads, out->W, out->D, out->K,
+               out->U, out->numerical, out->numerical_min, r.n_steps, out->D_from_kinetic);
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_work_balance(void)
+{
+    quiet();
+    balance_run a, b, c;
+    /* Newmark, no damping, every load kind: the disc vibrates about its loaded
+     * shape; "numerical" is the trapezoidal error of the internal forces */
+    balance(1, 0.0, 0.0, 2e-3, 0.1, 1, &a);
+    balance(1, 0.0, 0.0, 1e-3, 0.1, 1, &b);
+    TEST_CHECK(a.W > 0.0 && a.K > 0.0 && a.U > 0.0, "the loads do work (%.3g) and the disc moves (K %.3g)", a.W,
+               a.K);
+    TEST_CHECK(a.D == 0.0, "no damping work without damping");
+    TEST_CHECK(fabs(b.numerical) <= 1e-3 * b.W,
+               "Newmark: balance closes to 1e-3 of the work (numerical %.3g of W %.3g)", b.numerical, b.W);
+    /* second order: halving dt divides the error by ~4; 3 leaves room for the
+     * error's oscillation with the phase of the vibration at end_time */
+    TEST_CHECK(fabs(b.numerical) * 3.0 <= fabs(a.numerical),
+               "Newmark: the balance error falls at second order (%.3g at dt 2e-3, %.3g at 1e-3)",
+               a.numerical, b.numerical);
+    /* generalized-alpha and damping, settled: W = U + D + numerical with the
+     * kinetic energy gone; numerical >= 0 at every step (never energy created)
+     * beyond the trapezoidal error, bounded by the Newmark run's */
+    balance(0, 0.5, 200.0, 1e-3, 0.2, 1, &c);
+    TEST_CHECK(c.D > 0.5 * c.W, "damping takes most of the work (D %.3g of W %.3g)", c.D, c.W);
+    TEST_CHECK(c.numerical_min >= -1e-3 * c.W,
+               "generalized-alpha with damping: no energy created beyond 1e-3 of W (min %.3g)", c.numerical_min);
+    TEST_CHECK(c.numerical <= 1e-2 * c.W, "and little dissipated by the integrator (%.3g of W %.3g)",
+               c.numerical, c.W);
+    TEST_CLOSE(c.D, c.D_from_kinetic, 0.0, 2e-3,
+               "damping work = integral of 2 c K dt (trapezoid of the step records; 2e-3: two second-order rules, measured 1e-4 apart)");
+}
+
 TEST_MAIN(TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
-          TEST(test_damped_disc_settles))
+          TEST(test_damped_disc_settles), TEST(test_work_balance))

@@ -153,6 +153,36 @@ static void test_slack_spring_zero(void)
         TEST_CHECK(f[i] == 0.0 && isfinite(K[i]), "zero length: zeros, no NaN");
 }
 
+/* fin_spring_law_energy against the closed form above and against composite
+ * Simpson integration of the force law (exact on each quadratic/linear piece
+ * when a node sits on each kink: 1e-12 relative is round-off). */
+static void test_law_energy(void)
+{
+    const double s0 = law.stretch_slack, s1 = law.stretch_taut;
+    const double stretches[] = {0.5, s0, 1.06, 1.1, 1.19, s1, 1.21, 1.3, 1.8};
+    double origin[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < 9; i++) {
+        double s = stretches[i], L0 = 7.0;
+        double end[3] = {L0 * s, 0.0, 0.0};
+        double e = L0 * fin_spring_law_energy(&law, s);
+        TEST_CLOSE(e, energy(&law, L0, origin, end), 1e-14, 1e-12, "closed form of Phi (round-off)");
+        /* Simpson over [0, s0], [s0, min(s, s1)], [s1, s] (each piece a polynomial of
+         * degree <= 2: Simpson is exact) */
+        double cuts[4] = {0.0, fmin(s, s0), fmin(s, s1), s}, integral = 0.0;
+        for (int k = 0; k < 3; k++) {
+            double a = cuts[k], b = cuts[k + 1], fa, fm, fb;
+            if (b <= a)
+                continue;
+            fin_spring_law_evaluate(&law, a, &fa, NULL);
+            fin_spring_law_evaluate(&law, 0.5 * (a + b), &fm, NULL);
+            fin_spring_law_evaluate(&law, b, &fb, NULL);
+            integral += (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+        }
+        TEST_CLOSE(fin_spring_law_energy(&law, s), integral, 1e-14, 1e-12,
+                   "energy = integral of the force (Simpson exact on each piece)");
+    }
+}
+
 static void test_law_check(void)
 {
     char why[160];
@@ -174,4 +204,4 @@ static void test_law_check(void)
 }
 
 TEST_MAIN(TEST(test_law_values_and_continuity), TEST(test_force_and_tangent_finite_differences),
-          TEST(test_slack_spring_zero), TEST(test_law_check))
+          TEST(test_slack_spring_zero), TEST(test_law_energy), TEST(test_law_check))
