@@ -129,8 +129,21 @@ static int run(const forward_ctrl *c)
     json_t *meta = json_object();
     if (contact_json)
         json_object_set_new(meta, "contact", contact_json);
+    json_t *chordae_json = fin_setup_chordae_json(model);
     if (setup.chordae)
         json_object_set_new(meta, "chordae", json_integer((json_int_t)setup.chordae));
+    if (chordae_json) {
+        json_t *res = json_object_get(chordae_json, "resultant");
+        fin_info("chordae: %lld of %lld springs taut, tensions %.3g-%.3g N, %.4g N in all, resultant %.4g N",
+                 (long long)json_integer_value(json_object_get(chordae_json, "taut")),
+                 (long long)json_integer_value(json_object_get(chordae_json, "springs")),
+                 json_real_value(json_object_get(chordae_json, "min")),
+                 json_real_value(json_object_get(chordae_json, "max")),
+                 json_real_value(json_object_get(chordae_json, "total")),
+                 hypot(hypot(json_real_value(json_array_get(res, 0)), json_real_value(json_array_get(res, 1))),
+                       json_real_value(json_array_get(res, 2))));
+        json_object_set_new(meta, "chordae_tension", chordae_json);
+    }
     json_t *totals = fin_setup_totals_json(&result, model);
     json_object_set_new(totals, "wall_time", json_real(omp_get_wtime() - t_begin));
     json_object_set_new(meta, "settings", fin_config_to_json(cfg));

@@ -450,6 +450,37 @@ int fin_setup_read_state(fin_model *model, const fin_mesh *result, const char *p
     return FIN_OK;
 }
 
+json_t *fin_setup_chordae_json(const fin_model *m)
+{
+    if (m->n_springs == 0)
+        return NULL;
+    json_t *tensions = json_array();
+    double total = 0.0, lo = INFINITY, hi = 0.0, resultant[3] = {0.0, 0.0, 0.0};
+    size_t taut = 0;
+    for (size_t s = 0; s < m->n_springs; s++) {
+        const fin_model_spring *sp = &m->springs[s];
+        double xa[3], xb[3], fa[3];
+        for (int k = 0; k < 3; k++) {
+            xa[k] = m->X[3 * sp->node + k] + m->state[6 * sp->node + k];
+            xb[k] = sp->node_b >= 0 ? m->X[3 * sp->node_b + k] + m->state[6 * sp->node_b + k] : sp->anchor[k];
+        }
+        fin_spring_evaluate(&sp->law, sp->rest_length, xa, xb, fa, NULL);
+        double f = sqrt(fa[0] * fa[0] + fa[1] * fa[1] + fa[2] * fa[2]);
+        json_array_append_new(tensions, json_real(f));
+        total += f;
+        for (int k = 0; k < 3; k++)
+            resultant[k] += fa[k];
+        if (f > 0.0) {
+            taut++;
+            lo = fmin(lo, f);
+            hi = fmax(hi, f);
+        }
+    }
+    return json_pack("{s:I,s:I,s:f,s:f,s:f,s:[f,f,f],s:o}", "springs", (json_int_t)m->n_springs, "taut",
+                     (json_int_t)taut, "total", total, "min", taut ? lo : 0.0, "max", hi, "resultant",
+                     resultant[0], resultant[1], resultant[2], "tensions", tensions);
+}
+
 json_t *fin_setup_history_json(const fin_newton_result *result)
 {
     json_t *steps = json_array();

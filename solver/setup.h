@@ -86,6 +86,14 @@ int fin_setup_read_state(fin_model *model, const fin_mesh *result, const char *p
 
 /** Solver totals of a Newton result as JSON (wall times, counts, split of the time). */
 json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *model);
+/**
+ * Tensions of the model's chordae springs at its current state (N): "springs"
+ * (a chord spread over insertion_branches nodes is that many springs),
+ * "taut", "total" (sum of the tensions), "min", "max" (over the taut ones),
+ * "resultant" (vector sum of the forces on the leaflet nodes) and
+ * "tensions" (per spring, in model order); NULL without springs.
+ */
+json_t *fin_setup_chordae_json(const fin_model *model);
 /** The per-step history as a JSON array. */
 json_t *fin_setup_history_json(const fin_newton_result *result);
 

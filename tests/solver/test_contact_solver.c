@@ -357,6 +357,17 @@ static void test_chordae_force_stretch(void)
     TEST_CHECK(stretch > ss, "the chord should be taut (stretch %.5f)", stretch);
     TEST_CLOSE(err, 0.0, 1e-6 * force, 0.0,
                "equilibrium at the chord node to the Newton residual tolerance (1e-6 of the force)");
+    /* the forward stage's chordae report: the law written out above */
+    json_t *cj = fin_setup_chordae_json(model);
+    TEST_CHECK(cj && json_integer_value(json_object_get(cj, "springs")) == 1 &&
+                   json_integer_value(json_object_get(cj, "taut")) == 1,
+               "one taut spring reported");
+    TEST_CLOSE(json_real_value(json_object_get(cj, "total")), force, 0.0, 1e-12, "reported tension = law (round-off)");
+    json_t *res = json_object_get(cj, "resultant");
+    for (int k = 0; k < 3; k++)
+        TEST_CLOSE(json_real_value(json_array_get(res, (size_t)k)), fs[k], 1e-12, 1e-12,
+                   "resultant: the pull toward the tip");
+    json_decref(cj);
     fin_newton_result_free(&result);
     fin_model_destroy(&model);
     fin_config_destroy(&cfg);
