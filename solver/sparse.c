@@ -46,6 +46,13 @@
  * shared 2-core machine: the factorization took 27 % longer in wall time and
  * the system time doubled, the spinning BLAS thread competing with the other
  * processes; pipeline/bench.d/sparse prints the 1- and 2-thread figures.)
+ * CHOLMOD runs serially too: Debian's CHOLMOD 3.0 asks OpenMP for 4 threads
+ * (its compiled-in CHOLMOD_OMP_NUM_THREADS, whatever OMP_NUM_THREADS says) in
+ * loops over the supernodes, far too small for a fork/join each; on the 2-core
+ * machine, loaded, the 2016-quad disc's 46 factorizations took 7.4-10.0 s with
+ * them and 2.7-2.9 s without (CPU 9.8 -> 5.6 s, three runs each; with
+ * OMP_THREAD_LIMIT=2, 24 s: the threads spin).  max-active-levels 0 around the
+ * calls makes every parallel region inside them one thread (serial_begin).
  * CHOLMOD and UMFPACK allocate through SuiteSparse's own malloc, not through
  * fin_malloc (the allocation-failure tests cover our own memory only).
  *
@@ -63,6 +70,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <omp.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -563,6 +571,20 @@ static int factor_cholmod(fin_linear_solver *s, const fin_sparse *A, int *fallba
     return FIN_OK;
 }
 
+/* Run the library calls that follow with one thread (see the header); returns
+ * what serial_end restores. */
+static int serial_begin(void)
+{
+    int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(0);
+    return levels;
+}
+
+static void serial_end(int levels)
+{
+    omp_set_max_active_levels(levels);
+}
+
 int fin_linear_solver_factor(fin_linear_solver *solver, const fin_sparse *matrix, int symmetric)
 {
     fin_linear_solver *s = solver;
@@ -592,16 +614,18 @@ int fin_linear_solver_factor(fin_linear_solver *solver, const fin_sparse *matrix
         return FIN_OK;
     }
     int use_cholmod = s->kind == FIN_SOLVER_CHOLMOD || (s->kind == FIN_SOLVER_AUTO && symmetric);
-    int fallback = 1;
+    int fallback = 1, levels = serial_begin(), st = FIN_OK;
     if (use_cholmod)
-        FIN_CALL(factor_cholmod(s, A, &fallback));
-    if (fallback) {
+        st = factor_cholmod(s, A, &fallback);
+    if (st == FIN_OK && fallback) {
         if (use_cholmod)
             fin_verbose("CHOLMOD: %s; factoring with UMFPACK",
                         fallback == 1 ? "matrix not positive definite"
                                       : "pivot ratio below 1e-13 (nearly singular)");
-        FIN_CALL(factor_umfpack(s, A));
+        st = factor_umfpack(s, A);
     }
+    serial_end(levels);
+    FIN_CALL(st);
     s->factored = A;
     s->stats.factorizations++;
     return FIN_OK;
@@ -628,7 +652,10 @@ int fin_linear_solver_solve(fin_linear_solver *solver, const double *b, double *
         B.x = (void *)(uintptr_t)b; /* read only */
         B.xtype = CHOLMOD_REAL;
         B.dtype = CHOLMOD_DOUBLE;
-        if (!cholmod_l_solve2(CHOLMOD_A, s->L, &B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cc)) {
+        int levels = serial_begin();
+        int solved = cholmod_l_solve2(CHOLMOD_A, s->L, &B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cc);
+        serial_end(levels);
+        if (!solved) {
             s->stats.seconds_solve += now_seconds() - t0;
             return fin_error(s->cc.status == CHOLMOD_OUT_OF_MEMORY ? FIN_ERR_MEMORY
                                                                    : FIN_ERR_NUMERIC,
