@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """tests/pipeline/test_pipeline.py: the per-case chain (pipeline/case.mk), the summary,
 the nightly batch (failure reason, wall time, HTML page), a step time limit
-(pipeline/run-step --timeout), a study's shared forward runs (pipeline/study) and
+(pipeline/run-step --timeout), a study's shared forward runs (pipeline/study), the runtime
+study's variants of every test case accepted by finesse-settings, and
 finesse-report's CSV (issue 9).
 
 Uses a tiny tc1 case (4 mm elements: ~40 nodes, a forward run well under 2 s) in a
@@ -70,6 +71,47 @@ def steps_run(output):
     return out
 
 
+def load_script(name):
+    """A pipeline/ script (no .py suffix) as a module."""
+    import importlib.machinery
+    import types
+    loader = importlib.machinery.SourceFileLoader(name.replace("-", "_"), os.path.join(ROOT, "pipeline", name))
+    module = types.ModuleType(loader.name)
+    loader.exec_module(module)
+    return module
+
+
+def check_runtime_variants(tmp):
+    """Every variant of the error-against-run-time study, applied to each test case's
+    file as pipeline/study applies it, is a valid case for the FINESSE run (a dt_max
+    below the default dt_initial was refused by finesse-forward after the truth run);
+    a dynamic case varies time steps and enforcement length, a static one load steps."""
+    study = load_script("study")
+    run_step = load_script("run-step")
+    for case in ("tc1", "tc2", "tc3"):
+        with open(os.path.join(ROOT, "configs", case + ".ini")) as f:
+            text = f.readlines()
+        analysis = study.ini_get(text, "solver", "analysis") or "static"
+        variants = study.runtime_variants(analysis)
+        labels = " ".join(label for label, _ in variants)
+        check(("dt max" in labels) == (analysis == "dynamic") and ("max step" in labels) == (analysis != "dynamic"),
+              "runtime study of %s (%s): variants %s" % (case, analysis, labels))
+        for k, (label, over) in enumerate(variants):
+            lines = list(text)
+            for dotted, value in over.items():
+                sec, key = dotted.split(".", 1)
+                if dotted == "pipeline.finesse_set" and study.ini_get(lines, sec, key):
+                    value = study.ini_get(lines, sec, key) + "; " + value
+                study.set_key(lines, sec, key, value)
+            path = os.path.join(tmp, "%s-runtime-%d.ini" % (case, k))
+            with open(path, "w") as f:
+                f.write("".join(lines))
+            sets = run_step.role_sets("finesse", path, BIN, tmp)
+            r = subprocess.run([os.path.join(BIN, "finesse-settings"), "json", path] + sets, capture_output=True,
+                               text=True)
+            check(r.returncode == 0, "runtime study %s '%s': settings refused: %s" % (case, label, r.stderr.strip()))
+
+
 def main():
     for s in ("forward", "synth", "loft", "bldm", "strain", "render", "report", "settings"):
         if not os.access(os.path.join(BIN, "finesse-" + s), os.X_OK):
@@ -84,6 +126,7 @@ def main():
         with open(os.path.join(cases, "tiny", "case.ini"), "w") as f:
             f.write(TINY)
         case = os.path.join(cases, "tiny")
+        check_runtime_variants(tmp)
         r = make(runs, "CASE=" + case)
         if not check(r.returncode == 0, "make CASE=tiny failed:\n" + r.stdout[-2000:] + r.stderr[-2000:]):
             print("FAIL: " + failures[0])
