@@ -4,7 +4,13 @@
  * surface win the depth test), NaN triangles, element edges, region
  * outlines (each over a white halo 2 px wider), then the semi-transparent overlay in two passes: depth only, then
  * colour with GL_LEQUAL and depth writes off, so only the overlay's front
- * layer is blended once (no order-dependent darkening where it folds).
+ * layer is blended once (no order-dependent darkening where it folds).  The
+ * overlay is drawn pushed back along the view by OVERLAY_DEPTH_PIXELS pixel
+ * widths: where the target lies on the surface (a good fit: within a few
+ * hundredths of a millimetre, two different triangulations crossing each
+ * other) it would otherwise come through in stripes; it shows where it is in
+ * front of the surface by more than that (the colour field gives the
+ * distance itself).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -22,6 +28,8 @@ void fin_gl_scene_clear(int width, int height, const float background[3])
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 }
+
+#define OVERLAY_DEPTH_PIXELS 3.0
 
 static void load_camera(const fin_gl_camera *c)
 {
@@ -173,6 +181,13 @@ int fin_gl_scene_draw(const fin_gl_scene *scene, const fin_gl_camera *camera, in
     }
 
     if (scene->overlay && scene->overlay->n_vertices) {
+        GLdouble view[16];
+        glMatrixMode(GL_MODELVIEW);
+        glGetDoublev(GL_MODELVIEW_MATRIX, view);
+        glPushMatrix();
+        glLoadIdentity();
+        glTranslated(0.0, 0.0, -OVERLAY_DEPTH_PIXELS * 2.0 * camera->half_width / (double)width);
+        glMultMatrixd(view);
         glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         draw_triangles(scene->overlay);
         glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
@@ -185,6 +200,7 @@ int fin_gl_scene_draw(const fin_gl_scene *scene, const fin_gl_camera *camera, in
         glDisable(GL_BLEND);
         glDepthMask(GL_TRUE);
         glDepthFunc(GL_LESS);
+        glPopMatrix();
     }
     if (texture)
         glDeleteTextures(1, &texture);

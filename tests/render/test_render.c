@@ -745,6 +745,49 @@ static int render_and_free(void *context)
     return status;
 }
 
+/* The target overlay where the target lies on the surface (a good fit: another
+ * triangulation of the same plane, 0.01 mm off, crossing nothing but within a
+ * pixel's depth) leaves the image as without it -- no stripes of the overlay
+ * through the surface -- and lifted 0.2 mm toward the viewer (10 px widths here,
+ * beyond gl_scene.c's 3 px offset) it is blended over the surface. */
+static void test_overlay_on_surface(void)
+{
+    pin_driver();
+    TEST_CHECK(renderer, "renderer");
+    fin_mesh *mesh = NULL, *target = NULL;
+    fin_image *bare = NULL, *on = NULL, *lifted = NULL;
+    TEST_OK(build_plane(8, &mesh));
+    TEST_OK(build_plane(5, &target)); /* another triangulation of the same square */
+    for (size_t i = 0; i < target->n_points; i++)
+        target->points[3 * i + 2] = 0.01 * target->points[3 * i]; /* tilted by 0.01 mm: crosses the plane */
+    fin_render_options o;
+    fin_render_options_default(&o);
+    o.field = "x";
+    o.width = 200;
+    o.height = 200;
+    o.view = FIN_VIEW_ATRIAL;
+    o.colorbar = 0;
+    TEST_OK(fin_render_figure(renderer, mesh, &o, &bare, NULL));
+    o.target = target;
+    TEST_OK(fin_render_figure(renderer, mesh, &o, &on, NULL));
+    for (size_t i = 0; i < target->n_points; i++)
+        target->points[3 * i + 2] = 0.2;
+    TEST_OK(fin_render_figure(renderer, mesh, &o, &lifted, NULL));
+    size_t n = 3 * (size_t)bare->width * (size_t)bare->height, differ_on = 0, differ_lifted = 0;
+    for (size_t i = 0; i < n; i++) {
+        differ_on += bare->rgb[i] != on->rgb[i];
+        differ_lifted += abs((int)bare->rgb[i] - (int)lifted->rgb[i]) > 8;
+    }
+    TEST_CHECK(differ_on == 0, "a target on the surface leaves it untouched (%zu channel values differ)", differ_on);
+    TEST_CHECK(differ_lifted > n / 10, "a target 0.2 mm in front is blended over the surface (%zu of %zu values)",
+               differ_lifted, n);
+    fin_image_destroy(&bare);
+    fin_image_destroy(&on);
+    fin_image_destroy(&lifted);
+    fin_mesh_destroy(&target);
+    fin_mesh_destroy(&mesh);
+}
+
 /* Fail the n-th allocation for every n: a clean error and no leak each time. */
 static void test_allocation_torture(void)
 {
@@ -920,5 +963,5 @@ static void test_texas_trivalve(void)
 TEST_MAIN(TEST(test_colormap_tables), TEST(test_ticks), TEST(test_hemisphere_colours),
           TEST(test_colorbar_and_cell_field), TEST(test_nonfinite_values), TEST(test_baselines),
           TEST(test_baseline_failure_writes_diff), TEST(test_deterministic),
-          TEST(test_deformed), TEST(test_deformed_keeps_atrium), TEST(test_bad_inputs), TEST(test_allocation_torture), TEST(test_stage),
+          TEST(test_deformed), TEST(test_deformed_keeps_atrium), TEST(test_bad_inputs), TEST(test_overlay_on_surface), TEST(test_allocation_torture), TEST(test_stage),
           TEST(test_texas_trivalve))
