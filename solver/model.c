@@ -490,7 +490,9 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                         R[eq[i]] += fe[i];
                     }
             if (tangent) {
-                int st2 = fin_sparse_add_atomic(m->K, 24, eq, Ke);
+                /* atomic adds only when threads share K: a locked add per entry costs
+                 * ~10 % of a one-thread assembly (576 per element) */
+                int st2 = threads > 1 ? fin_sparse_add_atomic(m->K, 24, eq, Ke) : fin_sparse_add(m->K, 24, eq, Ke);
                 if (st2 != FIN_OK) {
                     local_failed = (int64_t)e;
                     local_status = st2;
