@@ -211,12 +211,15 @@ static int run(const enforce_ctrl *c)
 
     /* augmented-Lagrangian passes at the full penalty */
     int passes_done = 0, al_converged = !augmented;
-    /* The passes stop when the median |gap| no longer falls by al_tolerance of itself.
-     * The median, not the RMS: a few points whose ray switched to a far hit dominate
-     * the RMS (TC2 at 0.75 mm: the first pass took the largest gap from 0.019 to
-     * 0.52 mm while the median fell 16 %; judged by the RMS the pass was undone, the
-     * passes stopped and BLDM stayed at the penalty solution's 0.12 mm). */
+    /* The passes go on while the median |gap| or the RMS gap falls by al_tolerance of
+     * itself, and a pass that raised both is undone.  Either alone misjudges TC2: a
+     * few rays switching to a far hit dominate the RMS (at 0.75 mm the first pass
+     * took the largest gap from 0.019 to 0.52 mm while the median fell 16 %: judged
+     * by the RMS the pass was undone and BLDM stayed at the penalty solution's 0.12
+     * mm), and the median can pause for a pass (10 ms enforcement: 0.00417 ->
+     * 0.00416 mm at pass 2, then 0.00345, 0.00281, ... while the RMS kept falling). */
     double last_change = 0.0, median_previous = 0.0, max_unused = 0.0;
+    double rms_previous = fin_enforcement_gap_rms(enforcement);
     fin_enforcement_gap_stats(enforcement, &median_previous, &max_unused);
     const char *al_stop = augmented ? "max_augmentations reached" : "off";
     size_t n_points = 4 * enforcement->n_faces;
@@ -290,10 +293,13 @@ static int run(const enforce_ctrl *c)
             al_stop = "augmentation failed to converge";
             break;
         }
-        double median_now = 0.0, max_now = 0.0;
+        double median_now = 0.0, max_now = 0.0, rms_now = fin_enforcement_gap_rms(enforcement);
         fin_enforcement_gap_stats(enforcement, &median_now, &max_now);
-        if (median_now > median_previous * (1.0 - al_tolerance)) {
-            if (median_now > median_previous) {
+        int median_falls = median_now <= median_previous * (1.0 - al_tolerance);
+        int rms_falls = rms_now <= rms_previous * (1.0 - al_tolerance);
+        if (!median_falls && !rms_falls) {
+            int worse = median_now > median_previous && rms_now > rms_previous;
+            if (worse) {
                 /* this pass made the fit worse: undo it */
                 memcpy(model->state, saved_state, 6 * model->n_nodes * sizeof *saved_state);
                 memcpy(model->alpha, saved_alpha, model->n_elements * sizeof *saved_alpha);
@@ -302,11 +308,13 @@ static int run(const enforce_ctrl *c)
             } else
                 passes_done = pass;
             al_converged = 1;
-            al_stop = "median gap no longer falling";
-            fin_progress("augmentation %d: median |gap| %.4g mm (was %.4g mm): no further improvement%s", pass,
-                         median_now, median_previous, median_now > median_previous ? ", pass undone" : "");
+            al_stop = "gap no longer falling";
+            fin_progress("augmentation %d: |gap| median %.4g mm (was %.4g), RMS %.4g mm (was %.4g): no further "
+                         "improvement%s", pass, median_now, median_previous, rms_now, rms_previous,
+                         worse ? ", pass undone" : "");
             break;
         }
+        rms_previous = rms_now;
         median_previous = median_now;
         passes_done = pass;
         double median = 0.0, maximum = 0.0;
