@@ -460,6 +460,7 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                 local_ratio = si.min_jacobian_ratio;
                 local_worst = (int64_t)e;
             }
+            element_equations(m, e, eq);
             if (m->pressure != 0.0 && (!m->pressure_on || m->pressure_on[e])) {
                 double xe[12], fp[12], Kp[144];
                 for (int i = 0; i < 12; i++)
@@ -468,21 +469,17 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
                 if (R)
                     for (int i = 0; i < 12; i++)
                         fe[i] -= fp[i];
-                if (fx) {
-                    int64_t eqp[24];
-                    element_equations(m, e, eqp);
+                if (fx)
                     for (int i = 0; i < 12; i++)
-                        if (eqp[i] >= 0) {
+                        if (eq[i] >= 0) {
 #pragma omp atomic
-                            fx[eqp[i]] += fp[i];
+                            fx[eq[i]] += fp[i];
                         }
-                }
                 if (tangent)
                     for (int i = 0; i < 12; i++)
                         for (int j = 0; j < 12; j++)
                             Ke[24 * i + j] -= Kp[12 * i + j];
             }
-            element_equations(m, e, eq);
             if (R)
                 for (int i = 0; i < 24; i++)
                     if (eq[i] >= 0) {
