@@ -218,9 +218,9 @@ static int run(const enforce_ctrl *c)
      * by the RMS the pass was undone and BLDM stayed at the penalty solution's 0.12
      * mm), and the median can pause for a pass (10 ms enforcement: 0.00417 ->
      * 0.00416 mm at pass 2, then 0.00345, 0.00281, ... while the RMS kept falling). */
-    double last_change = 0.0, median_previous = 0.0, max_unused = 0.0;
+    double last_change = 0.0, median_previous = 0.0, max_previous = 0.0;
     double rms_previous = fin_enforcement_gap_rms(enforcement);
-    fin_enforcement_gap_stats(enforcement, &median_previous, &max_unused);
+    fin_enforcement_gap_stats(enforcement, &median_previous, &max_previous);
     const char *al_stop = augmented ? "max_augmentations reached" : "off";
     size_t n_points = 4 * enforcement->n_faces;
     saved_state = fin_malloc(6 * model->n_nodes * sizeof *saved_state);
@@ -317,10 +317,8 @@ static int run(const enforce_ctrl *c)
         rms_previous = rms_now;
         median_previous = median_now;
         passes_done = pass;
-        double median = 0.0, maximum = 0.0;
-        fin_enforcement_gap_stats(enforcement, &median, &maximum);
         fin_progress("augmentation %d: multiplier change %.3g, |gap| median %.4g mm, max %.4g mm",
-                     pass, change, median, maximum);
+                     pass, change, median_now, max_now);
     }
     /* fields at the final state (one assembly without tangent) */
     FIN_TRY(fin_model_assemble(model, model->state, 1.0, NULL, 0, NULL, NULL));
