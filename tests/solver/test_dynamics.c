@@ -220,6 +220,30 @@ static void test_cantilever_vibration(void)
     TEST_CHECK(eend < 1.0, "generalized-alpha dissipates (E end/E0 %.6f)", eend);
 }
 
+/* Pin the translations of the disc's rim nodes (radius R). */
+static void pin_rim(fin_model *model, const fin_mesh *mesh, double R)
+{
+    for (size_t a = 0; a < mesh->n_points; a++)
+        if (hypot(mesh->points[3 * a], mesh->points[3 * a + 1]) > R - 1e-9)
+            for (int k = 0; k < 3; k++)
+                fin_model_fix(model, a, k, 0.0);
+}
+
+/* The mesh node nearest to (x, y) in the plane. */
+static size_t nearest_node(const fin_mesh *mesh, double x, double y)
+{
+    size_t best_node = 0;
+    double best = INFINITY;
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        double d = hypot(mesh->points[3 * a] - x, mesh->points[3 * a + 1] - y);
+        if (d < best) {
+            best = d;
+            best_node = a;
+        }
+    }
+    return best_node;
+}
+
 /* A pressurised clamped disc, dynamic with damping, ends at the static answer. */
 static void disc_apex(int dynamic, double *apex_w)
 {
@@ -238,18 +262,8 @@ static void disc_apex(int dynamic, double *apex_w)
     mat.lambda = 0.04;
     TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
     model->pressure = p;
-    size_t apex = 0;
-    double best = INFINITY;
-    for (size_t a = 0; a < mesh->n_points; a++) {
-        double rr = hypot(mesh->points[3 * a], mesh->points[3 * a + 1]);
-        if (rr > R - 1e-9)
-            for (int k = 0; k < 3; k++)
-                fin_model_fix(model, a, k, 0.0);
-        if (rr < best) {
-            best = rr;
-            apex = a;
-        }
-    }
+    pin_rim(model, mesh, R);
+    size_t apex = nearest_node(mesh, 0.0, 0.0);
     TEST_OK(fin_model_finalize(model));
     fin_newton_settings s;
     fin_newton_settings_default(&s);
@@ -339,28 +353,9 @@ static void balance(int newmark, double rho_inf, double damping, double dt, doub
     mat.lambda = 1.0;
     TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
     model->pressure = p;
-    size_t apex = 0, off1 = 0, off2 = 0;
-    double best = INFINITY, best1 = INFINITY, best2 = INFINITY;
-    for (size_t a = 0; a < mesh->n_points; a++) {
-        const double *x = mesh->points + 3 * a;
-        double rr = hypot(x[0], x[1]);
-        if (rr > R - 1e-9)
-            for (int k = 0; k < 3; k++)
-                fin_model_fix(model, a, k, 0.0);
-        if (rr < best) {
-            best = rr;
-            apex = a;
-        }
-        double d1 = hypot(x[0] - 2.0, x[1]), d2 = hypot(x[0] + 2.0, x[1] - 1.0);
-        if (d1 < best1) {
-            best1 = d1;
-            off1 = a;
-        }
-        if (d2 < best2) {
-            best2 = d2;
-            off2 = a;
-        }
-    }
+    pin_rim(model, mesh, R);
+    size_t apex = nearest_node(mesh, 0.0, 0.0), off1 = nearest_node(mesh, 2.0, 0.0),
+           off2 = nearest_node(mesh, -2.0, 1.0);
     pull_hook hook = {(int64_t)off2, {0.0, 0.0, -0.002}};
     if (all_loads) {
         model->force = calloc(6 * model->n_nodes, sizeof *model->force);
