@@ -197,7 +197,6 @@ int fin_integrator_create(const fin_model *m, const fin_dynamic_settings *s, con
         }
         memcpy(g->F_n, m->external_force, n * sizeof *g->F_n);
     }
-    g->stored_energy = stored0;
     g->initial_energy = stored0 + fin_integrator_kinetic_energy(g);
     *out = g;
     g = NULL;
@@ -269,7 +268,6 @@ void fin_integrator_accept(fin_integrator *g, const fin_model *m, const double *
     }
     g->external_work += work;
     g->damping_work += damping;
-    g->stored_energy = stored;
     if (g->F_n && F_static)
         memcpy(g->F_n, F_static, g->n_eq * sizeof *g->F_n);
     memcpy(g->v_n, g->v, g->n_eq * sizeof *g->v_n);

@@ -49,7 +49,7 @@ typedef struct fin_integrator {
      * energy created, e.g. by contact).  Without a tracked external force
      * (F_n NULL) external_work stays 0. */
     double *F_n;        /* n_eq external force at the start of the step, or NULL */
-    double initial_energy, external_work, damping_work, stored_energy, numerical_dissipation;
+    double initial_energy, external_work, damping_work, numerical_dissipation;
 } fin_integrator;
 
 /** Chung-Hulbert parameters: alpha_m = (2 rho - 1)/(rho + 1), alpha_f = rho/(rho + 1),
