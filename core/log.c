@@ -20,7 +20,12 @@ static char log_last_error[1024];
 void fin_log_init(const char *program) { log_program = program ? program : "finesse"; }
 void fin_log_set_verbosity(int level) { log_level = level; }
 int fin_log_verbosity(void) { return log_level; }
-void fin_log_capture(int on) { log_capture_only = on; }
+int fin_log_capture(int on)
+{
+    int was = log_capture_only;
+    log_capture_only = on;
+    return was;
+}
 const char *fin_last_error(void) { return log_last_error; }
 void fin_clear_error(void) { log_last_error[0] = '\0'; }
 

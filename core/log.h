@@ -46,8 +46,14 @@ void fin_log_init(const char *program);
 /** Set the verbosity (FIN_QUIET .. FIN_DEBUG). */
 void fin_log_set_verbosity(int level);
 int fin_log_verbosity(void);
-/** When on, messages are only stored (fin_last_error), not printed: for tests. */
-void fin_log_capture(int on);
+/**
+ * When on, messages are only stored (fin_last_error), not printed: for tests,
+ * and around a call whose failure the caller handles (a factorization that
+ * fails cuts the Newton step: the run goes on, so nothing is printed as an
+ * error).  Returns the previous setting, so that captures nest:
+ *     int was = fin_log_capture(1); ...; fin_log_capture(was);
+ */
+int fin_log_capture(int on);
 
 /**
  * Report an error once and return @p status, so that a detecting site reads

@@ -95,7 +95,11 @@ static int evaluate(arc_work *w, double lambda, fin_assembly_info *info, char *r
         }
     }
     int symmetric = !w->unsymmetric || (w->kind == FIN_SOLVER_AUTO && fin_sparse_asymmetry(m->K) <= 1e-12);
-    if (fin_linear_solver_factor(w->solver, m->K, symmetric) != FIN_OK) {
+    /* failures cut the step (the caller's reason), not printed as errors */
+    int was_captured = fin_log_capture(1);
+    int factored = fin_linear_solver_factor(w->solver, m->K, symmetric);
+    fin_log_capture(was_captured);
+    if (factored != FIN_OK) {
         snprintf(reason, size, "factorization failed: %s", fin_last_error());
         fin_clear_error();
         return 1;
@@ -105,7 +109,10 @@ static int evaluate(arc_work *w, double lambda, fin_assembly_info *info, char *r
 
 static int solve(arc_work *w, const double *b, double *x, char *reason, size_t size)
 {
-    if (fin_linear_solver_solve(w->solver, b, x) != FIN_OK) {
+    int was_captured = fin_log_capture(1);
+    int solved = fin_linear_solver_solve(w->solver, b, x);
+    fin_log_capture(was_captured);
+    if (solved != FIN_OK) {
         snprintf(reason, size, "linear solve failed: %s", fin_last_error());
         fin_clear_error();
         return 1;

@@ -342,7 +342,13 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                  * CHOLMOD applies.  AUTO checks the assembled matrix. */
                 int symmetric = (!unsym || (s->solver == FIN_SOLVER_AUTO &&
                                                            fin_sparse_asymmetry(m->K) <= 1e-12));
-                if (fin_linear_solver_factor(solver, m->K, symmetric) != FIN_OK) {
+                /* a failed factorization or solve cuts the step: its message goes
+                 * into the reason (printed with -v, or in the final failure), not
+                 * to stderr as an error of a run that goes on */
+                int was_captured = fin_log_capture(1);
+                int factored = fin_linear_solver_factor(solver, m->K, symmetric);
+                fin_log_capture(was_captured);
+                if (factored != FIN_OK) {
                     snprintf(reason, sizeof reason, "factorization failed: %s", fin_last_error());
                     fin_clear_error();
                     break;
@@ -353,7 +359,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                  * 0.94 s instead of 3.27 s when UMFPACK stuck for the attempt). */
                 for (size_t i = 0; i < ne; i++)
                     Rt[i] = -R[i];
-                if (fin_linear_solver_solve(solver, Rt, du) != FIN_OK || !all_finite(ne, du)) {
+                was_captured = fin_log_capture(1);
+                int solved = fin_linear_solver_solve(solver, Rt, du);
+                fin_log_capture(was_captured);
+                if (solved != FIN_OK || !all_finite(ne, du)) {
                     snprintf(reason, sizeof reason, "linear solve failed: %s", fin_last_error());
                     fin_clear_error();
                     break;
