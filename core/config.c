@@ -157,7 +157,7 @@ static const fin_config_key *closest_key(const char *section, const char *key)
             best = k;
         }
     }
-    return best;
+    return best ? best : &fin_config_schema[0]; /* the schema is never empty */
 }
 
 #define TYPE(t) (1u << (t))
@@ -801,7 +801,7 @@ int fin_config_check(const fin_config *config)
             continue;
         if (pairs[i].strict ? !(a < b) : !(a <= b)) {
             const fin_config_key *k = fin_config_find_key(pairs[i].section, pairs[i].lower);
-            const char *unit = fin_dimension_unit(k->dimension);
+            const char *unit = k ? fin_dimension_unit(k->dimension) : "";
             char ta[64], tb[64];
             format_real(ta, sizeof ta, a);
             format_real(tb, sizeof tb, b);
