@@ -35,7 +35,7 @@ WARNINGS := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
             -Wpointer-arith -Wformat=2 -Wundef -Wvla -Wnull-dereference \
             -Wdouble-promotion -Wno-unused-parameter
 
-OPT      ?= -O2 -g
+OPT      ?= -O3 -g
 SANITIZE ?=
 CPPFLAGS += -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -Icore -Imeshing -Isolver -Imetrics -Irender \
             -I/usr/include/suitesparse \

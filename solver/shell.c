@@ -35,9 +35,12 @@
  * component is a sum of terms w (g_i.g_j - G_i.G_j)/2 with g_i linear in the
  * nodal vectors, so its gradient is w (c_is g_j + c_js g_i)/2 and its Hessian
  * w (c_is c_jt + c_js c_it)/2 I_3 (c: interpolation coefficients of slot s).
- * Cost: the material part B^T (T^T D T) B is accumulated in its upper
- * triangle only and mirrored (the law's tangent D is symmetric: hyperelastic),
- * half the multiply-adds of the dominant loop.
+ * Cost: the material part sum_gp B^T (T^T D T) B is one stacked product
+ * (B of all Gauss points side by side, 24 x 6 n_gp, times its D-weighted
+ * copy), its upper triangle only and mirrored (the law's tangent D is
+ * symmetric: hyperelastic); the EAS local Newton ends by Taylor's formula
+ * (below), saving the material evaluation that would only confirm it
+ * (pipeline/bench.d/shell measures a call).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -50,6 +53,8 @@
 
 #define N_SLOT 8 /* x_1..x_4, d_1..d_4 */
 #define N_DOF 24
+/** EAS updates below this (relative) finish the local Newton by Taylor's formula. */
+#define EAS_TAYLOR_STEP 1e-8
 
 /* A point of the element with its interpolation coefficients and bases. */
 typedef struct shell_point {
@@ -84,7 +89,6 @@ static void point_evaluate(double xi, double eta, double zeta, double t, double 
                            const double V[N_SLOT][3], const double v[N_SLOT][3], shell_point *p)
 {
     double zz = (zeta - zeta0) * t;
-    memset(p, 0, sizeof *p);
     for (int a = 0; a < 4; a++) {
         double N = 0.25 * (1.0 + node_xi[a] * xi) * (1.0 + node_eta[a] * eta);
         double Nx = 0.25 * node_xi[a] * (1.0 + node_eta[a] * eta);
@@ -93,18 +97,23 @@ static void point_evaluate(double xi, double eta, double zeta, double t, double 
         p->c[0][4 + a] = zz * Nx;
         p->c[1][a] = Ne;
         p->c[1][4 + a] = zz * Ne;
+        p->c[2][a] = 0.0;
         p->c[2][4 + a] = t * N;
     }
-    for (int i = 0; i < 3; i++)
-        for (int s = 0; s < N_SLOT; s++) {
-            double c = p->c[i][s];
-            if (c == 0.0)
-                continue;
-            for (int m = 0; m < 3; m++) {
-                p->g[i][m] += c * v[s][m];
-                p->G[i][m] += c * V[s][m];
-            }
+    /* g_1 = sum_a Nx_a (x_a + zz d_a), g_2 alike with Ne, g_3 = t sum_a N_a d_a */
+    for (int m = 0; m < 3; m++) {
+        double g0 = 0.0, g1 = 0.0, g2 = 0.0, G0 = 0.0, G1 = 0.0, G2 = 0.0;
+        for (int a = 0; a < 4; a++) {
+            g0 += p->c[0][a] * v[a][m] + p->c[0][4 + a] * v[4 + a][m];
+            g1 += p->c[1][a] * v[a][m] + p->c[1][4 + a] * v[4 + a][m];
+            g2 += p->c[2][4 + a] * v[4 + a][m];
+            G0 += p->c[0][a] * V[a][m] + p->c[0][4 + a] * V[4 + a][m];
+            G1 += p->c[1][a] * V[a][m] + p->c[1][4 + a] * V[4 + a][m];
+            G2 += p->c[2][4 + a] * V[4 + a][m];
         }
+        p->g[0][m] = g0, p->g[1][m] = g1, p->g[2][m] = g2;
+        p->G[0][m] = G0, p->G[1][m] = G1, p->G[2][m] = G2;
+    }
 }
 
 /* Per integration point data that do not depend on alpha. */
@@ -256,8 +265,15 @@ int fin_shell_quad_evaluate(const fin_shell_section *section, const double X[12]
     }
 
     /* Local Newton for the EAS parameter; the material values of the last
-     * evaluation are kept for the final pass (converged: |d alpha| below
-     * 1e-15 (1 + |alpha|), the update itself is then dropped). */
+     * evaluation are kept for the final pass.  Converged: |d alpha| below
+     * 1e-15 (1 + |alpha|), the update itself is then dropped; or |d alpha|
+     * below EAS_TAYLOR_STEP (1 + |alpha|): the update is taken and W, S at
+     * the new alpha follow from the last evaluation by Taylor's formula
+     * (W + S.dE + dE.D.dE/2, S + D dE with dE = T[:,2] m d alpha), exact to
+     * O(d alpha^3) resp. O(d alpha^2) = round-off, and the tangent D is kept
+     * (relative error O(d alpha)).  Quadratic convergence makes the next
+     * update ~1e-16 then, so the evaluation that would only confirm it is
+     * skipped (one material pass of ~3.5 per call on the disc benchmark). */
     double a_eas = alpha ? *alpha : 0.0;
     double Wg[12], Sg[12][6], Dg[12][36], detCg[12];
     int iterations = 0, converged = 0;
@@ -290,18 +306,38 @@ int fin_shell_quad_evaluate(const fin_shell_section *section, const double X[12]
             break;
         }
         a_eas += da;
+        if (fabs(da) <= EAS_TAYLOR_STEP * (1.0 + fabs(a_eas))) {
+            for (int n = 0; n < n_gauss; n++) {
+                const shell_gauss *gp = &gauss[n];
+                double dE[6], C[6];
+                for (int p = 0; p < 6; p++)
+                    dE[p] = gp->T[p][2] * gp->m * da;
+                for (int p = 0; p < 6; p++) {
+                    double DdE = 0.0;
+                    for (int qq = 0; qq < 6; qq++)
+                        DdE += Dg[n][6 * p + qq] * dE[qq];
+                    Wg[n] += (Sg[n][p] + 0.5 * DdE) * dE[p];
+                    Sg[n][p] += DdE;
+                }
+                right_cauchy_green(gp, a_eas, C);
+                detCg[n] = det_voigt(C);
+                if (!(detCg[n] > 0.0))
+                    return FIN_ERR_NUMERIC;
+            }
+            converged = 1;
+            break;
+        }
     }
     if (!converged)
         return FIN_ERR_NUMERIC;
 
     /* Final pass with the converged alpha. */
     double Pi = 0.0, kqa[N_DOF], kaa = 0.0, Hg[N_SLOT][N_SLOT];
+    double Bt[N_DOF][6 * 12], DBt[N_DOF][6 * 12];
     memset(kqa, 0, sizeof kqa);
     memset(Hg, 0, sizeof Hg);
     if (f)
         memset(f, 0, N_DOF * sizeof *f);
-    if (K)
-        memset(K, 0, N_DOF * N_DOF * sizeof *K);
     for (int n = 0; n < n_gauss; n++) {
         shell_gauss *gp = &gauss[n];
         const double *S = Sg[n], *Dm = Dg[n];
@@ -338,24 +374,22 @@ int fin_shell_quad_evaluate(const fin_shell_section *section, const double X[12]
                     s += gp->T[r][p] * TD[r][qq];
                 Dh[p][qq] = s * gp->dV;
             }
-        /* DB = Dh B (6 x 24) */
+        /* DB = Dh B (6 x 24), stored transposed next to B: column 6 n + r
+         * of the stacked (24 x 6 n_gauss) matrices Bt, DBt */
         double DB[6][N_DOF];
-        for (int p = 0; p < 6; p++)
-            for (int i = 0; i < N_DOF; i++) {
-                double s = 0.0;
-                for (int r = 0; r < 6; r++)
-                    s += Dh[p][r] * gp->B[r][i];
-                DB[p][i] = s;
-            }
-        /* upper triangle only (B^T Dh B is symmetric); mirrored below */
-        for (int i = 0; i < N_DOF; i++) {
-            double *Ki = K + N_DOF * i;
+        for (int p = 0; p < 6; p++) {
+            for (int i = 0; i < N_DOF; i++)
+                DB[p][i] = 0.0;
             for (int r = 0; r < 6; r++) {
-                double b = gp->B[r][i];
-                if (b == 0.0)
-                    continue;
-                for (int j = i; j < N_DOF; j++)
-                    Ki[j] += b * DB[r][j];
+                double d = Dh[p][r];
+                for (int i = 0; i < N_DOF; i++)
+                    DB[p][i] += d * gp->B[r][i];
+            }
+        }
+        for (int i = 0; i < N_DOF; i++) {
+            for (int r = 0; r < 6; r++) {
+                Bt[i][6 * n + r] = gp->B[r][i];
+                DBt[i][6 * n + r] = DB[r][i];
             }
             kqa[i] += DB[2][i] * gp->m;
         }
@@ -380,6 +414,17 @@ int fin_shell_quad_evaluate(const fin_shell_section *section, const double X[12]
     if (K) {
         if (!(kaa > 0.0))
             return FIN_ERR_NUMERIC;
+        /* material part sum_gp B^T Dh B = Bt DBt^T: upper triangle, mirrored */
+        for (int i = 0; i < N_DOF; i++)
+            for (int j = i; j < N_DOF; j++) {
+                /* six partial sums (one per strain component): independent
+                 * chains the compiler pairs into vector operations */
+                double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+                for (int n = 0; n < n_gauss; n++)
+                    for (int r = 0; r < 6; r++)
+                        sum[r] += Bt[i][6 * n + r] * DBt[j][6 * n + r];
+                K[N_DOF * i + j] = (sum[0] + sum[1]) + (sum[2] + sum[3]) + (sum[4] + sum[5]);
+            }
         for (int i = 0; i < N_DOF; i++)
             for (int j = 0; j < i; j++)
                 K[N_DOF * i + j] = K[N_DOF * j + i];
