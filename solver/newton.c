@@ -17,7 +17,9 @@
  * evaluations; an evaluation that fails (inverted element, material out of
  * range, NaN) halves eta (up to 12 times); an accepted eta below 1e-8 fails the
  * attempt (the state would not change and the iteration would repeat), so the
- * step is cut.  Converged when all three hold
+ * step is cut; so does a line search that stalls (eta < STALL_ETA while ||R||
+ * falls by less than STALL_DROP, STALL_ITERATIONS iterations in a row: the
+ * iterations left would not converge).  Converged when all three hold
  * (defaults in fin_newton_settings_default):
  *     ||eta du|| <= dtol max(||q - q_step_start||, 1e-3 ||q||),
  *     |eta du . R_k| <= etol |du_0 . R_0|,
@@ -86,6 +88,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/** Line-search stall: eta below this ... */
+#define STALL_ETA 0.1
+/** ... while ||R|| falls by less than this fraction ... */
+#define STALL_DROP 0.01
+/** ... in this many iterations in a row cuts the step. */
+#define STALL_ITERATIONS 4
 
 void fin_newton_settings_default(fin_newton_settings *s)
 {
@@ -309,7 +318,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             reason[0] = '\0';
             double R0 = 0.0, e0 = 0.0, r_previous = INFINITY;
             int have_tangent = 0, first = 1, passes = 0, changing = 0, unsettled = 0;
-            int frozen = 0, face_cycling = 0;
+            int frozen = 0, face_cycling = 0, stalled = 0;
             fin_model_freeze_pairing(m, 0);
             fin_assembly_info info;
             for (iteration = 1; iteration <= first - 1 + s->max_iterations; iteration++) {
@@ -533,6 +542,19 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 }
                 if (rnorm > 1e20 * R0) {
                     snprintf(reason, sizeof reason, "diverging (|R| %.3g from %.3g)", rnorm, R0);
+                    break;
+                }
+                /* a line search that keeps taking a few per cent of the update while |R|
+                 * hardly moves will not converge in the iterations left (seen on a
+                 * leaflet that the predictor pushed 1.9 mm through another: eta 1e-4 to
+                 * 0.06, |R| down by 0.02 % per iteration for 24 iterations, then the cut
+                 * anyway): cut the step now */
+                stalled = eta < STALL_ETA && rnorm > (1.0 - STALL_DROP) * r_previous ? stalled + 1 : 0;
+                if (stalled >= STALL_ITERATIONS) {
+                    snprintf(reason, sizeof reason,
+                             "line search stalled (eta below %g and |R| down by less than %g %% in each "
+                             "of the last %d iterations, |R| %.3g)",
+                             STALL_ETA, 100 * STALL_DROP, STALL_ITERATIONS, rnorm);
                     break;
                 }
                 /* at the round-off floor of the residual the energy norm is round-off too */
