@@ -200,6 +200,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("enforce", "duration", TIME, "20 ms", POSITIVE, "Dynamic cases ([solver] analysis = dynamic): length of the enforcement step in time (each augmentation: a quarter of it)."),
     REAL("enforce", "ramp_time", TIME, "10 ms", POSITIVE, "Dynamic cases: time over which the penalty ramps in (with ramp = yes)."),
     REAL("enforce", "search_radius", LENGTH, "5 mm", POSITIVE, "Largest gap along the FE normal at which the target is sought."),
+    REAL("enforce", "gap_saturation", LENGTH, "0 mm", NONNEGATIVE, "Gap at which the traction saturates: eps g_s tanh(g / g_s) instead of eps g, so that far-away points pull with at most eps g_s and the normal-rotation part of the tangent (eps g dn/dx) stays bounded; the converged result (small gaps) is the same. 0: off (the paper's linear traction)."),
     BOOL("enforce", "tension", "yes", "Attractive and repulsive traction (the paper's tension flag); off: repulsive only."),
     BOOL("enforce", "augmented", "yes", "Augmented-Lagrangian passes after the penalty solution."),
     REAL("enforce", "al_tolerance", NONE, "0.01", "(0,1]", "Relative change of the multiplier norm that ends the augmentations (paper: 1e-3 to 1e-1)."),

@@ -109,7 +109,8 @@ int fin_enforce_face(const fin_enforce_target *target, const double x[12], doubl
         double gap = fin_geom_dot(d, Nt) / cosine;
         state->gap = gap;
         state->triangle = triangle;
-        double traction = state->lambda + penalty * gap; /* MPa, along n */
+        double slope;
+        double traction = state->lambda + penalty * fin_enforce_traction_gap(target, gap, &slope); /* MPa, along n */
         if (target->repulsive_only && traction >= 0.0)
             continue;
         for (int a = 0; a < 4; a++)
@@ -144,7 +145,7 @@ int fin_enforce_face(const fin_enforce_target *target, const double x[12], doubl
                 for (int i = 0; i < 3; i++)
                     for (int k = 0; k < 3; k++)
                         K[(3 * a + i) * 12 + 3 * b + k] +=
-                            N[a] * (penalty * m[i] * dg[k] + traction * dm[i][k]);
+                            N[a] * (penalty * slope * m[i] * dg[k] + traction * dm[i][k]);
         }
     }
     return hits;

@@ -17,6 +17,11 @@
  * whose variation, with the hit moving in the target plane, is
  *     dg = -(N.dx)/(n.N) + (g/|m|) (n - N/(n.N)) . dm,
  *     dm = dx,xi x x,eta + x,xi x dx,eta.
+ * With gap_saturation g_s > 0 the traction is (lambda + eps g_s tanh(g/g_s)) n:
+ * eps g for |g| << g_s, at most eps g_s far away, and in the tangent dg is
+ * scaled by 1 - tanh^2 (the normal-rotation part eps g dn/dx, which for gaps
+ * of several element sizes outweighs eps itself and makes the tangent
+ * indefinite, stays bounded).
  * The tangent K = df/dx is exact for a hit that stays on one target triangle
  * (it is not symmetric).  Hits at grazing incidence (|n.N| < the cosine
  * limit) are rejected: the gap along n is ill-defined there.
@@ -28,6 +33,7 @@
 
 #include "bvh.h"
 
+#include <math.h>
 #include <stdint.h>
 
 /** Smallest |n.N| accepted for a hit (about 84 degrees between the normals). */
@@ -43,7 +49,28 @@ typedef struct fin_enforce_target {
                                   behind the face, against n: the paper's tension flag off) */
     int frozen;                /* 1: no ray query; each Gauss point keeps the triangle of its
                                   last hit (its plane; none without one) */
+    double gap_saturation;     /* mm: g_s of the saturated gap g_s tanh(g / g_s); 0: linear */
 } fin_enforce_target;
+
+/**
+ * The gap the traction acts with: g itself, or g_s tanh(g / g_s) with g_s =
+ * target->gap_saturation > 0 (the same for |g| << g_s, bounded by g_s).
+ * @p slope (may be NULL) gets its derivative in g (1, or 1 - tanh^2).
+ */
+static inline double fin_enforce_traction_gap(const fin_enforce_target *target, double gap,
+                                              double *slope)
+{
+    double gs = target->gap_saturation;
+    if (!(gs > 0.0)) {
+        if (slope)
+            *slope = 1.0;
+        return gap;
+    }
+    double th = tanh(gap / gs);
+    if (slope)
+        *slope = 1.0 - th * th;
+    return gs * th;
+}
 
 /** Per Gauss point state (4 per face). */
 typedef struct fin_enforce_point {

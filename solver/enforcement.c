@@ -73,11 +73,12 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     fin_enforcement *e = NULL;
     *out = NULL;
     if (!(settings->penalty >= 0.0) || !(settings->penalty_scale > 0.0) ||
-        !(settings->search_radius > 0.0))
+        !(settings->search_radius > 0.0) || !(settings->gap_saturation >= 0.0))
         return fin_error(FIN_ERR_USAGE,
-                         "[enforce] penalty must be >= 0, penalty_scale > 0 and search_radius > 0 "
-                         "(got %g MPa/mm, %g, %g mm)",
-                         settings->penalty, settings->penalty_scale, settings->search_radius);
+                         "[enforce] penalty must be >= 0, penalty_scale > 0, search_radius > 0 and "
+                         "gap_saturation >= 0 (got %g MPa/mm, %g, %g mm, %g mm)",
+                         settings->penalty, settings->penalty_scale, settings->search_radius,
+                         settings->gap_saturation);
     if (mesh->n_cells != model->n_elements)
         return fin_error(FIN_ERR_INTERNAL, "enforcement: mesh has %zu cells, model %zu elements",
                          mesh->n_cells, model->n_elements);
@@ -96,6 +97,7 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     e->query.points = e->target->points;
     e->query.triangles = e->triangles;
     e->query.search_radius = settings->search_radius;
+    e->query.gap_saturation = settings->gap_saturation;
     e->query.repulsive_only = !settings->tension;
     e->n_faces = model->n_elements;
     e->active = fin_malloc(e->n_faces);
@@ -208,7 +210,8 @@ void fin_enforcement_augment(fin_enforcement *e, double *change)
         for (int q = 0; q < 4; q++) {
             fin_enforce_point *p = &e->points[4 * face + (size_t)q];
             double w = p->weight_area;
-            double updated = p->triangle >= 0 ? p->lambda + e->penalty * p->gap : 0.0;
+            double updated =
+                p->triangle >= 0 ? p->lambda + e->penalty * fin_enforce_traction_gap(&e->query, p->gap, NULL) : 0.0;
             if (e->query.repulsive_only && updated > 0.0)
                 updated = 0.0;
             old_norm2 += w * p->lambda * p->lambda;
@@ -252,7 +255,7 @@ int fin_enforcement_node_fields(const fin_enforcement *e, const fin_model *model
             const fin_enforce_point *p = &e->points[4 * face + (size_t)q];
             if (p->triangle < 0)
                 continue;
-            double t = p->lambda + e->ramp_factor * e->penalty * p->gap;
+            double t = p->lambda + e->ramp_factor * e->penalty * fin_enforce_traction_gap(&e->query, p->gap, NULL);
             if (e->query.repulsive_only && t > 0.0)
                 t = 0.0;
             gap[node] += p->weight_area * p->gap;

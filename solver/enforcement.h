@@ -31,6 +31,7 @@ typedef struct fin_enforcement_settings {
     int ramp;              /* ramp the penalty in over the step */
     double search_radius;  /* mm */
     int tension;           /* 1: attractive and repulsive; 0: only g < 0 */
+    double gap_saturation; /* mm: traction eps g_s tanh(g / g_s); 0: eps g */
 } fin_enforcement_settings;
 
 typedef struct fin_enforcement {

@@ -36,6 +36,7 @@ static int plane_target_create(plane_target *t, double height, double slope, int
     t->target.search_radius = radius;
     t->target.repulsive_only = 0;
     t->target.frozen = 0;
+    t->target.gap_saturation = 0.0;
     return status;
 }
 
@@ -196,6 +197,59 @@ static void test_enforce_tangent_fd(void)
     fin_bvh_destroy(&t.bvh);
 }
 
+/* Saturated gap ([enforce] gap_saturation g_s): on the parallel plane at 0.7 the
+ * total force is eps g_s tanh(0.7 / g_s) A (closed form), the gap reported is
+ * still the geometric 0.7; g_s = 100 gives eps g A to O((g/g_s)^2); and the
+ * tangent (dg scaled by 1 - tanh^2) against central differences on a warped
+ * face and a tilted target where the saturation is well engaged (g ~ g_s). */
+static void test_enforce_gap_saturation(void)
+{
+    plane_target t;
+    TEST_OK(plane_target_create(&t, 0.7, 0.0, 0, 5.0));
+    const double eps = 2.0, gs = 0.3;
+    double area = 0.0;
+    for (int a = 0; a < 4; a++) {
+        int b = (a + 1) % 4;
+        area += 0.5 * (flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1]);
+    }
+    const double scales[2] = {gs, 100.0};
+    for (int k = 0; k < 2; k++) {
+        t.target.gap_saturation = scales[k];
+        fin_enforce_point points[4] = {{0}};
+        double f[12];
+        TEST_CHECK(fin_enforce_face(&t.target, flat_face, eps, points, f, NULL) == 4, "4 hits");
+        double fz = f[2] + f[5] + f[8] + f[11];
+        TEST_CLOSE(points[0].gap, 0.7, 1e-14, 0, "the reported gap is the geometric one");
+        TEST_CLOSE(fz, eps * scales[k] * tanh(0.7 / scales[k]) * area, 1e-12, 1e-12,
+                   "saturated traction eps g_s tanh(g/g_s) A (closed form, round-off)");
+        if (k == 1)
+            TEST_CLOSE(fz, eps * 0.7 * area, 0, 2e-5, "g_s = 100: eps g A within (g/g_s)^2/3 = 1.6e-5");
+        else
+            TEST_CHECK(fz < 0.5 * eps * 0.7 * area, "g_s = 0.3: less than half the linear pull (%g)", fz);
+    }
+    fin_bvh_destroy(&t.bvh);
+    TEST_OK(plane_target_create(&t, 0.8, 0.25, 0, 10.0));
+    t.target.gap_saturation = 0.5;
+    srand(11);
+    for (int trial = 0; trial < 5; trial++) {
+        double x[12];
+        for (int i = 0; i < 12; i++)
+            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
+        fin_enforce_point points[4];
+        for (int q = 0; q < 4; q++) {
+            memset(&points[q], 0, sizeof points[q]);
+            points[q].lambda = 0.01 * (q + 1);
+        }
+        double f[12], K[144];
+        TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
+        double max_k, worst = tangent_fd_error(&t.target, x, 3.0, points, K, &max_k);
+        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
+        TEST_CHECK(worst <= 1e-6 * max_k, "trial %d: saturated tangent vs central differences %.3g (max |K| %.3g)",
+                   trial, worst, max_k);
+    }
+    fin_bvh_destroy(&t.bvh);
+}
+
 /*
  * Frozen hits (fin_enforce_target.frozen): a flat face between two target sheets,
  * z = +0.3 and z = -0.5.  Unfrozen the nearer sheet is hit (gap +0.3); the face
@@ -241,5 +295,5 @@ static void test_enforce_frozen_hits(void)
     fin_bvh_destroy(&t.bvh);
 }
 
-TEST_MAIN(TEST(test_enforce_frozen_hits), TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
+TEST_MAIN(TEST(test_enforce_gap_saturation), TEST(test_enforce_frozen_hits), TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
           TEST(test_enforce_tangent_fd))
