@@ -197,6 +197,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("enforce", "penalty", STIFFNESS, "0 kPa/mm", NONNEGATIVE, "Penalty eps of the enforcement traction t = eps g; 0: automatic value times penalty_scale."),
     REAL("enforce", "penalty_scale", NONE, "1", POSITIVE, "Factor on the automatic penalty (about E/h per facet)."),
     BOOL("enforce", "ramp", "yes", "Ramp the penalty in from zero over the enforcement step."),
+    BOOL("enforce", "ramp_target", "no", "With ramp: ramp the target in instead of the penalty: the full penalty acts from the start on each point's gap less (1 - ramp) times its gap at the start, as if the target moved from the forward surface to its place; the gaps the traction sees stay small on the way (targets several element sizes away)."),
     REAL("enforce", "duration", TIME, "20 ms", POSITIVE, "Dynamic cases ([solver] analysis = dynamic): length of the enforcement step in time (each augmentation: a quarter of it)."),
     REAL("enforce", "ramp_time", TIME, "10 ms", POSITIVE, "Dynamic cases: time over which the penalty ramps in (with ramp = yes)."),
     REAL("enforce", "search_radius", LENGTH, "5 mm", POSITIVE, "Largest gap along the FE normal at which the target is sought."),

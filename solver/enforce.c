@@ -151,6 +151,7 @@ static int run(const enforce_ctrl *c)
         .search_radius = fin_config_real(cfg, "enforce", "search_radius"),
         .tension = fin_config_bool(cfg, "enforce", "tension"),
         .gap_saturation = fin_config_real(cfg, "enforce", "gap_saturation"),
+        .ramp_target = fin_config_bool(cfg, "enforce", "ramp_target"),
     };
     FIN_TRY(fin_enforcement_create(forward, model, c->target_path,
                                    fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));

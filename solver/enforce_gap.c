@@ -110,7 +110,7 @@ int fin_enforce_face(const fin_enforce_target *target, const double x[12], doubl
         state->gap = gap;
         state->triangle = triangle;
         double slope;
-        double traction = state->lambda + penalty * fin_enforce_traction_gap(target, gap, &slope); /* MPa, along n */
+        double traction = state->lambda + penalty * fin_enforce_traction_gap(target, state, gap, &slope); /* MPa, along n */
         if (target->repulsive_only && traction >= 0.0)
             continue;
         for (int a = 0; a < 4; a++)

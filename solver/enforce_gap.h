@@ -17,6 +17,10 @@
  * whose variation, with the hit moving in the target plane, is
  *     dg = -(N.dx)/(n.N) + (g/|m|) (n - N/(n.N)) . dm,
  *     dm = dx,xi x x,eta + x,xi x dx,eta.
+ * Target ramp: with start_share = 1 - r (r the ramp, 0 -> 1) the traction acts
+ * on g - (1 - r) g_0, g_0 the point's gap at the start: zero at the start, the
+ * full gap at r = 1, as if the target moved from the FE surface to its place;
+ * g_0 is a constant, so the tangent is the same.
  * With gap_saturation g_s > 0 the traction is (lambda + eps g_s tanh(g/g_s)) n:
  * eps g for |g| << g_s, at most eps g_s far away, and in the tangent dg is
  * scaled by 1 - tanh^2 (the normal-rotation part eps g dn/dx, which for gaps
@@ -50,16 +54,32 @@ typedef struct fin_enforce_target {
     int frozen;                /* 1: no ray query; each Gauss point keeps the triangle of its
                                   last hit (its plane; none without one) */
     double gap_saturation;     /* mm: g_s of the saturated gap g_s tanh(g / g_s); 0: linear */
+    double start_share;        /* share (0..1) of each point's starting gap taken off its gap
+                                  (the target ramp: 1 - ramp; 0 otherwise) */
 } fin_enforce_target;
 
+
+/** Per Gauss point state (4 per face). */
+typedef struct fin_enforce_point {
+    double lambda;      /* AL multiplier (MPa), input */
+    double gap_start;   /* mm: gap at the start of the enforcement (0 without a hit then), input */
+    double gap;         /* mm, output (0 without a hit) */
+    int64_t triangle;   /* hit target triangle, -1 for none; output (input when frozen) */
+    double weight_area; /* current area represented by the point (mm^2), output */
+} fin_enforce_point;
+
 /**
- * The gap the traction acts with: g itself, or g_s tanh(g / g_s) with g_s =
- * target->gap_saturation > 0 (the same for |g| << g_s, bounded by g_s).
- * @p slope (may be NULL) gets its derivative in g (1, or 1 - tanh^2).
+ * The gap the traction acts with at a point whose geometric gap is @p gap:
+ * g = gap - start_share gap_start (the target ramp), then g itself, or
+ * g_s tanh(g / g_s) with g_s = target->gap_saturation > 0 (the same for
+ * |g| << g_s, bounded by g_s).  @p slope (may be NULL) gets its derivative
+ * in gap (1, or 1 - tanh^2).
  */
-static inline double fin_enforce_traction_gap(const fin_enforce_target *target, double gap,
+static inline double fin_enforce_traction_gap(const fin_enforce_target *target,
+                                              const fin_enforce_point *point, double gap,
                                               double *slope)
 {
+    gap -= target->start_share * point->gap_start;
     double gs = target->gap_saturation;
     if (!(gs > 0.0)) {
         if (slope)
@@ -71,14 +91,6 @@ static inline double fin_enforce_traction_gap(const fin_enforce_target *target, 
         *slope = 1.0 - th * th;
     return gs * th;
 }
-
-/** Per Gauss point state (4 per face). */
-typedef struct fin_enforce_point {
-    double lambda;      /* AL multiplier (MPa), input */
-    double gap;         /* mm, output (0 without a hit) */
-    int64_t triangle;   /* hit target triangle, -1 for none; output (input when frozen) */
-    double weight_area; /* current area represented by the point (mm^2), output */
-} fin_enforce_point;
 
 /**
  * Forces and tangent of the enforcement traction on one face.

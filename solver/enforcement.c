@@ -98,6 +98,7 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     e->query.triangles = e->triangles;
     e->query.search_radius = settings->search_radius;
     e->query.gap_saturation = settings->gap_saturation;
+    e->ramp_target = settings->ramp && settings->ramp_target;
     e->query.repulsive_only = !settings->tension;
     e->n_faces = model->n_elements;
     e->active = fin_malloc(e->n_faces);
@@ -143,29 +144,54 @@ void fin_enforcement_destroy(fin_enforcement **enforcement)
     *enforcement = NULL;
 }
 
+/* Current positions (and equations, when @p eq is not NULL) of a face's nodes. */
+static void face_nodes(const fin_model *model, const double *state, size_t face, double x[12], int64_t eq[12])
+{
+    const int64_t *nodes = model->conn + 4 * face;
+    for (int a = 0; a < 4; a++)
+        for (int k = 0; k < 3; k++) {
+            size_t node = (size_t)nodes[a];
+            x[3 * a + k] = model->X[3 * node + k] + state[6 * node + (size_t)k];
+            if (eq)
+                eq[3 * a + k] = model->eq[6 * node + (size_t)k];
+        }
+}
+
 int fin_enforcement_assemble(void *enforcement, const fin_model *model, const double *state,
                              double time, double *R, int tangent)
 {
     fin_enforcement *e = enforcement;
     double start = omp_get_wtime();
     double ramp = e->ramp ? fmin(fmax(time, 0.0), 1.0) : 1.0;
-    double penalty = ramp * e->penalty;
     long hits = 0, misses = 0, switches = 0;
     int failed = 0;
+    if (e->ramp_target && !e->gaps_recorded) {
+        /* the first assembly is at the starting state: its gaps are g_0 */
+        e->query.start_share = 0.0;
+        for (size_t face = 0; face < e->n_faces; face++) {
+            if (!e->active[face])
+                continue;
+            double x[12], f[12];
+            face_nodes(model, state, face, x, NULL);
+            fin_enforce_point *points = e->points + 4 * face;
+            fin_enforce_face(&e->query, x, 0.0, points, f, NULL);
+            for (int q = 0; q < 4; q++)
+                points[q].gap_start = points[q].triangle >= 0 ? points[q].gap : 0.0;
+        }
+        e->gaps_recorded = 1;
+    }
+    /* the penalty ramp scales eps; the target ramp keeps eps and takes (1 - ramp) of
+     * each point's starting gap off its gap */
+    double penalty = e->ramp_target ? e->penalty : ramp * e->penalty;
+    e->query.start_share = e->ramp_target ? 1.0 - ramp : 0.0;
     e->ramp_factor = ramp;
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : hits, misses, switches)
     for (size_t face = 0; face < e->n_faces; face++) {
         if (!e->active[face])
             continue;
-        const int64_t *nodes = model->conn + 4 * face;
         double x[12], f[12], K[144];
         int64_t eq[12];
-        for (int a = 0; a < 4; a++)
-            for (int k = 0; k < 3; k++) {
-                size_t node = (size_t)nodes[a];
-                x[3 * a + k] = model->X[3 * node + k] + state[6 * node + (size_t)k];
-                eq[3 * a + k] = model->eq[6 * node + (size_t)k];
-            }
+        face_nodes(model, state, face, x, eq);
         fin_enforce_point *points = e->points + 4 * face;
         int64_t before[4];
         for (int q = 0; q < 4; q++)
@@ -211,7 +237,7 @@ void fin_enforcement_augment(fin_enforcement *e, double *change)
             fin_enforce_point *p = &e->points[4 * face + (size_t)q];
             double w = p->weight_area;
             double updated =
-                p->triangle >= 0 ? p->lambda + e->penalty * fin_enforce_traction_gap(&e->query, p->gap, NULL) : 0.0;
+                p->triangle >= 0 ? p->lambda + e->penalty * fin_enforce_traction_gap(&e->query, p, p->gap, NULL) : 0.0;
             if (e->query.repulsive_only && updated > 0.0)
                 updated = 0.0;
             old_norm2 += w * p->lambda * p->lambda;
@@ -255,7 +281,8 @@ int fin_enforcement_node_fields(const fin_enforcement *e, const fin_model *model
             const fin_enforce_point *p = &e->points[4 * face + (size_t)q];
             if (p->triangle < 0)
                 continue;
-            double t = p->lambda + e->ramp_factor * e->penalty * fin_enforce_traction_gap(&e->query, p->gap, NULL);
+            double t = p->lambda + (e->ramp_target ? 1.0 : e->ramp_factor) * e->penalty *
+                                       fin_enforce_traction_gap(&e->query, p, p->gap, NULL);
             if (e->query.repulsive_only && t > 0.0)
                 t = 0.0;
             gap[node] += p->weight_area * p->gap;

@@ -32,6 +32,7 @@ typedef struct fin_enforcement_settings {
     double search_radius;  /* mm */
     int tension;           /* 1: attractive and repulsive; 0: only g < 0 */
     double gap_saturation; /* mm: traction eps g_s tanh(g / g_s); 0: eps g */
+    int ramp_target;       /* with ramp: ramp the target in (full eps on g - (1 - r) g_0), not eps */
 } fin_enforcement_settings;
 
 typedef struct fin_enforcement {
@@ -46,6 +47,8 @@ typedef struct fin_enforcement {
     double penalty;            /* eps at full ramp (MPa/mm) */
     double penalty_auto;       /* E/h (MPa/mm) */
     int ramp;
+    int ramp_target;           /* ramp the target in instead of the penalty */
+    int gaps_recorded;         /* the starting gaps g_0 are in points[].gap_start */
     int tension;
     /* last assembly */
     double ramp_factor;

@@ -213,8 +213,10 @@ static void test_enforce_penalty_balance(void)
         TEST_OK(read_result(out, &m));
         gaps[k] = mean_gap(m, 3.0, 7.0);
         if (getenv("TEST_ENFORCE_PROBE"))
-            fprintf(stderr, "scale %g: mean gap %.6g, centre gap %.6g\n", scales[k], gaps[k],
-                    fin_mesh_point_array(m, "enforce_gap")->reals[centre_node()]);
+            fprintf(stderr, "scale %g: mean gap %.6g, centre gap %.6g, %s\n", scales[k], gaps[k],
+                    fin_mesh_point_array(m, "enforce_gap")->reals[centre_node()],
+                    json_dumps(json_array_get(json_object_get(json_object_get(m->metadata, "enforce"),
+                                                              "augmentation_history"), 0), JSON_COMPACT));
         fin_mesh_destroy(&m);
     }
     TEST_CHECK(gaps[0] > 0.0 && gaps[0] < TARGET_D, "gap %g outside (0, d)", gaps[0]);
@@ -225,6 +227,23 @@ static void test_enforce_penalty_balance(void)
     TEST_CLOSE(gaps[1] / gaps[2], 10.0, 0.0, 0.15,
                "penalty regime eps A >> k: mean gap proportional to 1/eps (15 %: k/(eps A) and the patch rim)");
     (void)scales;
+    /* the target ramp ([enforce] ramp_target) reaches the same equilibrium by
+     * another path (the full penalty on g - (1 - r) g_0): the same mean gap as the
+     * penalty ramp at the middle penalty, to the Newton tolerance (dtol 1e-4) */
+    snprintf(out, sizeof out, "%s/ramp_target.vtkhdf", dir);
+    snprintf(sets, sizeof sets, "--set enforce.augmented=no --set enforce.penalty_scale=%g --set enforce.ramp_target=yes",
+             scales[1]);
+    int rc_rt = run_enforce(log, sizeof log, forward, target, ini, out, sets);
+    TEST_CHECK(rc_rt == 0, "ramp_target: exit %d: %s", rc_rt, log);
+    fin_mesh *mt = NULL;
+    TEST_OK(read_result(out, &mt));
+    double gap_rt = mean_gap(mt, 3.0, 7.0);
+    if (getenv("TEST_ENFORCE_PROBE"))
+        fprintf(stderr, "ramp_target: mean gap %.8g, penalty ramp %.8g, %s\n", gap_rt, gaps[1],
+                json_dumps(json_array_get(json_object_get(json_object_get(mt->metadata, "enforce"),
+                                                          "augmentation_history"), 0), JSON_COMPACT));
+    TEST_CLOSE(gap_rt, gaps[1], 0.0, 1e-3, "target ramp: same equilibrium as the penalty ramp (Newton tolerance)");
+    fin_mesh_destroy(&mt);
     /* AL at the middle penalty: lower than the pure penalty gap */
     snprintf(out, sizeof out, "%s/al.vtkhdf", dir);
     snprintf(sets, sizeof sets,

@@ -37,6 +37,7 @@ static int plane_target_create(plane_target *t, double height, double slope, int
     t->target.repulsive_only = 0;
     t->target.frozen = 0;
     t->target.gap_saturation = 0.0;
+    t->target.start_share = 0.0;
     return status;
 }
 
@@ -250,6 +251,55 @@ static void test_enforce_gap_saturation(void)
     fin_bvh_destroy(&t.bvh);
 }
 
+/* Target ramp (start_share = 1 - r): on the parallel plane at 0.7 with every
+ * point's starting gap 0.7, the force is eps (0.7 - share 0.7) A: zero at the
+ * start (share 1), half at share 0.5, the full eps g A at share 0 (closed
+ * form); the tangent, with starting gaps of 0.3 on a warped face and a tilted
+ * target, against central differences (g_0 is a constant). */
+static void test_enforce_target_ramp(void)
+{
+    plane_target t;
+    TEST_OK(plane_target_create(&t, 0.7, 0.0, 0, 5.0));
+    double area = 0.0;
+    for (int a = 0; a < 4; a++) {
+        int b = (a + 1) % 4;
+        area += 0.5 * (flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1]);
+    }
+    const double shares[3] = {1.0, 0.5, 0.0};
+    for (int k = 0; k < 3; k++) {
+        t.target.start_share = shares[k];
+        fin_enforce_point points[4] = {{0}};
+        for (int q = 0; q < 4; q++)
+            points[q].gap_start = 0.7;
+        double f[12];
+        TEST_CHECK(fin_enforce_face(&t.target, flat_face, 2.0, points, f, NULL) == 4, "4 hits");
+        double fz = f[2] + f[5] + f[8] + f[11];
+        TEST_CLOSE(fz, 2.0 * 0.7 * (1.0 - shares[k]) * area, 1e-12, 1e-12,
+                   "eps (g - share g_0) A (closed form, round-off)");
+        TEST_CLOSE(points[0].gap, 0.7, 1e-14, 0, "the reported gap is the geometric one");
+    }
+    fin_bvh_destroy(&t.bvh);
+    TEST_OK(plane_target_create(&t, 0.8, 0.25, 0, 10.0));
+    t.target.start_share = 0.6;
+    srand(5);
+    for (int trial = 0; trial < 3; trial++) {
+        double x[12];
+        for (int i = 0; i < 12; i++)
+            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
+        fin_enforce_point points[4];
+        memset(points, 0, sizeof points);
+        for (int q = 0; q < 4; q++)
+            points[q].gap_start = 0.3;
+        double f[12], K[144];
+        TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
+        double max_k, worst = tangent_fd_error(&t.target, x, 3.0, points, K, &max_k);
+        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
+        TEST_CHECK(worst <= 1e-6 * max_k, "trial %d: tangent with a target ramp vs central differences %.3g", trial,
+                   worst);
+    }
+    fin_bvh_destroy(&t.bvh);
+}
+
 /*
  * Frozen hits (fin_enforce_target.frozen): a flat face between two target sheets,
  * z = +0.3 and z = -0.5.  Unfrozen the nearer sheet is hit (gap +0.3); the face
@@ -295,5 +345,5 @@ static void test_enforce_frozen_hits(void)
     fin_bvh_destroy(&t.bvh);
 }
 
-TEST_MAIN(TEST(test_enforce_gap_saturation), TEST(test_enforce_frozen_hits), TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
+TEST_MAIN(TEST(test_enforce_gap_saturation), TEST(test_enforce_target_ramp), TEST(test_enforce_frozen_hits), TEST(test_enforce_parallel_plane), TEST(test_enforce_flipped_target),
           TEST(test_enforce_tangent_fd))
