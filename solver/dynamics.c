@@ -211,13 +211,13 @@ void fin_integrator_begin(fin_integrator *g, const fin_model *m, double dt)
     g->dt = dt;
 }
 
-void fin_integrator_predict(const fin_integrator *g, const fin_model *m, double *q)
+void fin_integrator_predict(const fin_integrator *g, const fin_model *m, int order, double *q)
 {
-    double dt = g->dt;
+    double dt = g->dt, cv = order >= 1 ? dt : 0.0, ca = order >= 2 ? 0.5 * dt * dt : 0.0;
     for (size_t i = 0; i < 6 * m->n_nodes; i++) {
         int64_t k = m->eq[i];
         if (k >= 0)
-            q[i] = g->q_n[k] + dt * g->v_n[k] + 0.5 * dt * dt * g->a_n[k];
+            q[i] = g->q_n[k] + cv * g->v_n[k] + ca * g->a_n[k];
     }
 }
 

@@ -80,8 +80,13 @@ void fin_integrator_destroy(fin_integrator **integrator);
 /** Begin a step of size dt (s) from the accepted state; @p q is the full 6n state. */
 void fin_integrator_begin(fin_integrator *integrator, const fin_model *model, double dt);
 
-/** Predictor: the free dofs of @p q (6n) at constant acceleration: q_n + dt v_n + dt^2/2 a_n. */
-void fin_integrator_predict(const fin_integrator *integrator, const fin_model *model, double *q);
+/**
+ * Predictor: the free dofs of @p q (6n) at constant acceleration (order 2:
+ * q_n + dt v_n + dt^2/2 a_n), constant velocity (order 1: q_n + dt v_n) or
+ * at rest (order 0: q_n).  Newton falls back to the lower orders when the
+ * higher one's state has an inverted element.
+ */
+void fin_integrator_predict(const fin_integrator *integrator, const fin_model *model, int order, double *q);
 
 /**
  * Turn the static residual @p R (n_eq, at the trial state @p q, 6n) into the

@@ -37,7 +37,12 @@
  * stiff thin plates; with contact 1e-3 instead of 1e-4: the node-to-surface
  * gap's gradient jumps where a closest point moves from one face to the
  * next, which stalls Newton at about 1e-4 of the first residual),
- * or when ||R_0|| is exactly zero.  A step that fails (an evaluation or
+ * or when ||R_0|| is exactly zero.  When the predicted state itself fails (an
+ * element inverted by extrapolating the last step's motion: the dynamic
+ * predictor q_n + dt v_n + dt^2/2 a_n after a contact impact, or the static
+ * extrapolation), the same step is tried from the lower-order predictors
+ * (q_n + dt v_n, then q_n; static: no extrapolation) before it is cut
+ * (result->predictor_fallbacks).  A step that fails (an evaluation or
  * factorization fails, NaN, more than max_iterations) is restarted from its
  * start with dt * cut; a step that took <= target_iterations lets the next
  * grow by `grow` up to max_step.  Below min_step the solve stops with
@@ -292,6 +297,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         char reason[200] = "";
         int64_t worst = -1;
         double t_new = 0.0, rnorm = 0.0, enorm = 0.0, dnorm = 0.0;
+        /* predictor fallbacks of this step: 0 the usual predictor; dynamic: order 2 -> 1 -> 0,
+         * static: extrapolation -> none */
+        int predictor_fallback = 0, predictor_failed = 0;
+        const int max_fallback = integrator ? 2 : (extrapolate && have_previous ? 1 : 0);
         memcpy(alpha_start, m->alpha, m->n_elements * sizeof *alpha_start);
         for (;;) { /* attempts */
             if (t + dt > t_end - 1e-9 * t_end)
@@ -304,10 +313,10 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 }
             t_new = t + dt;
             memcpy(q, start, nd * sizeof *q);
-            if (integrator) { /* predictor: constant acceleration */
+            if (integrator) { /* predictor: constant acceleration (or a fallback, below) */
                 fin_integrator_begin(integrator, m, dt);
-                fin_integrator_predict(integrator, m, q);
-            } else if (extrapolate && have_previous && dt_previous > 0.0) {
+                fin_integrator_predict(integrator, m, 2 - predictor_fallback, q);
+            } else if (extrapolate && have_previous && dt_previous > 0.0 && predictor_fallback == 0) {
                 /* predictor: extrapolate the free dofs along the last step's increment */
                 for (size_t i = 0; i < nd; i++)
                     if (m->eq[i] >= 0)
@@ -328,6 +337,8 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     if (st != FIN_OK) {
                         snprintf(reason, sizeof reason, "element %lld failed (inverted or material out of range)",
                                  (long long)info.failed_element);
+                        if (iteration == 1)
+                            predictor_failed = 1;
                         break;
                     }
                 }
@@ -634,6 +645,19 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             result->total_iterations += iteration;
             if (converged)
                 break;
+            /* the predicted state itself failed (an element inverted by extrapolating the
+             * last step's velocity and acceleration, e.g. after a contact impact): try the
+             * same step from a lower-order predictor before cutting it */
+            if (predictor_failed && predictor_fallback < max_fallback) {
+                predictor_failed = 0;
+                predictor_fallback++;
+                result->predictor_fallbacks++;
+                fin_verbose("  step %d t %.6g: %s at the predicted state; predictor order %d instead", step + 1,
+                            t_new, reason, integrator ? 2 - predictor_fallback : 0);
+                memcpy(m->alpha, alpha_start, m->n_elements * sizeof *alpha_start);
+                continue;
+            }
+            predictor_failed = 0;
             if (!reason[0] && changing >= 3)
                 snprintf(reason, sizeof reason,
                          "contact set chattering (pairs switching in each of the last %d iterations, "
@@ -679,6 +703,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                 goto cleanup;
             }
             dt *= s->cut;
+            predictor_fallback = 0;
         }
         /* accepted */
         R_ref = fmax(R_ref, R_step);

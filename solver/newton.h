@@ -100,6 +100,7 @@ typedef struct fin_newton_result {
     long contact_augmentations;   /* augmented-Lagrangian passes done */
     long contact_unsettled;       /* converged iterates not accepted because the contact set changed */
     long contact_freezes;         /* attempts whose contact triangles / enforcement hits were frozen (cycling) */
+    long predictor_fallbacks;     /* attempts redone from a lower-order predictor (the predicted state failed) */
     fin_solver_stats solver; /* copy of the linear solver's counters at the end */
     char failure[512];       /* "" on success */
     int stopped;             /* 1: on_step returned FIN_NEWTON_STOP */

@@ -510,6 +510,7 @@ json_t *fin_setup_totals_json(const fin_newton_result *result, const fin_model *
     json_object_set_new(totals, "steps", json_integer((json_int_t)result->n_steps));
     json_object_set_new(totals, "iterations", json_integer(result->total_iterations));
     json_object_set_new(totals, "failed_attempts", json_integer(result->failed_attempts));
+    json_object_set_new(totals, "predictor_fallbacks", json_integer(result->predictor_fallbacks));
     json_object_set_new(totals, "assemblies", json_integer(result->assemblies));
     json_object_set_new(totals, "factorizations", json_integer(result->solver.factorizations));
     json_object_set_new(totals, "symbolic_analyses", json_integer(result->solver.symbolic_analyses));

@@ -304,6 +304,95 @@ static void test_damped_disc_settles(void)
     TEST_CLOSE(wd, ws, 0, 1e-4, "damped dynamic run ends at the static apex (relative 1e-4)");
 }
 
+/* Predictor fallback (newton.c): a hook that fails every evaluation of a state
+ * other than the last accepted one, from the first evaluation past load factor
+ * 0.5 on, until it sees that state itself, which only the order-0 predictor
+ * (q_n) gives; then it is done.  The step past 0.5 must go 2 -> 1 -> 0 (two
+ * fallbacks, no cut) and the run end where the untrapped one does. */
+typedef struct predictor_trap {
+    int armed, done;
+    long failures;
+} predictor_trap;
+
+static int trap_assemble(void *context, const fin_model *model, const double *state, double time, double *R,
+                         int tangent)
+{
+    (void)R;
+    (void)tangent;
+    predictor_trap *trap = context;
+    if (trap->done || time <= 0.5)
+        return FIN_OK;
+    trap->armed = 1;
+    for (size_t i = 0; i < 6 * model->n_nodes; i++)
+        if (model->eq[i] >= 0 && state[i] != model->state[i]) {
+            trap->failures++;
+            return FIN_ERR_NUMERIC;
+        }
+    trap->done = 1;
+    return FIN_OK;
+}
+
+static void trapped_disc(int trapped, double *apex_w, fin_newton_result *r, predictor_trap *trap)
+{
+    const double R = 5.0;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    memset(r, 0, sizeof *r);
+    TEST_OK(test_mesh_disc(R, 4, 4, 0, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
+    mat.mu = 0.04;
+    mat.lambda = 0.04;
+    TEST_OK(fin_model_set_section(model, 0, 0.2, 0.0, 2, &mat));
+    model->pressure = 0.002;
+    pin_rim(model, mesh, R);
+    size_t apex = nearest_node(mesh, 0.0, 0.0);
+    if (trapped)
+        TEST_OK(fin_model_add_hook(model, trap_assemble, trap, 0));
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    dyn.end_time = 0.1;
+    dyn.ramp_time = 0.05;
+    dyn.dt_initial = 5e-3;
+    dyn.dt_max = 5e-3;
+    dyn.dt_min = 1e-7;
+    dyn.rho_inf = 0.5;
+    dyn.density = 1e-9;
+    dyn.rayleigh_alpha = 200.0;
+    s.dynamic = &dyn;
+    TEST_OK(fin_newton_solve(model, &s, r));
+    *apex_w = model->state[6 * apex + 2];
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_predictor_fallback(void)
+{
+    quiet();
+    predictor_trap trap = {0, 0, 0};
+    fin_newton_result plain, trapped;
+    double w_plain, w_trapped;
+    trapped_disc(0, &w_plain, &plain, NULL);
+    trapped_disc(1, &w_trapped, &trapped, &trap);
+    TEST_CHECK(trap.armed && trap.done, "the trap saw the order-0 predictor (armed %d, done %d)", trap.armed,
+               trap.done);
+    TEST_CHECK(trap.failures == 2, "two predicted states refused (orders 2 and 1): %ld", trap.failures);
+    TEST_CHECK(trapped.predictor_fallbacks == 2, "two fallbacks recorded: %ld", trapped.predictor_fallbacks);
+    TEST_CHECK(trapped.failed_attempts == plain.failed_attempts,
+               "no step cut for it (failed attempts %ld, untrapped %ld)", trapped.failed_attempts,
+               plain.failed_attempts);
+    TEST_CHECK(plain.predictor_fallbacks == 0, "no fallback without the trap (%ld)", plain.predictor_fallbacks);
+    /* the same equilibrium path to the Newton tolerance (dtol 1e-4 of the increment) */
+    TEST_CLOSE(w_trapped, w_plain, 0, 1e-5, "same apex with and without the fallbacks");
+    fin_newton_result_free(&plain);
+    fin_newton_result_free(&trapped);
+}
+
 /* A hook that pulls one node with a constant force ramped by the load factor
  * (like a CEF): R -= lambda f. */
 typedef struct pull_hook {
@@ -443,5 +532,5 @@ static void test_work_balance(void)
                "damping work = integral of 2 c K dt (trapezoid of the step records; 2e-3: two second-order rules, measured 1e-4 apart)");
 }
 
-TEST_MAIN(TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
+TEST_MAIN(TEST(test_predictor_fallback), TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
           TEST(test_damped_disc_settles), TEST(test_work_balance))
