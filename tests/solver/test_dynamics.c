@@ -244,26 +244,34 @@ static size_t nearest_node(const fin_mesh *mesh, double x, double y)
     return best_node;
 }
 
+/* The clamped disc under pressure (R 5 mm, h 0.2 mm, 2 kPa, 4 x 4 + rim mesh),
+ * not yet finalized; @p apex gets its centre node. */
+static void pressurised_disc(fin_mesh **mesh, fin_model **model, size_t *apex)
+{
+    const double R = 5.0;
+    TEST_OK(test_mesh_disc(R, 4, 4, 0, mesh));
+    TEST_OK(fin_model_create(*mesh, model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
+    mat.mu = 0.04; /* MPa; E 0.1 MPa, nu 0.25 (any: the runs are compared with each other) */
+    mat.lambda = 0.04;
+    TEST_OK(fin_model_set_section(*model, 0, 0.2, 0.0, 2, &mat));
+    (*model)->pressure = 0.002;
+    pin_rim(*model, *mesh, R);
+    *apex = nearest_node(*mesh, 0.0, 0.0);
+}
+
 /* A pressurised clamped disc, dynamic with damping, ends at the static answer. */
 static void disc_apex(int dynamic, double *apex_w)
 {
     *apex_w = 0.0;
-    const double R = 5.0, h = 0.2, p = 0.002;
     fin_mesh *mesh = NULL;
     fin_model *model = NULL;
     fin_newton_result r;
     memset(&r, 0, sizeof r);
-    TEST_OK(test_mesh_disc(R, 4, 4, 0, &mesh));
-    TEST_OK(fin_model_create(mesh, &model));
-    fin_material mat;
-    memset(&mat, 0, sizeof mat);
-    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
-    mat.mu = 0.04; /* MPa; E 0.1 MPa, nu 0.25 (any: the run is compared with itself) */
-    mat.lambda = 0.04;
-    TEST_OK(fin_model_set_section(model, 0, h, 0.0, 2, &mat));
-    model->pressure = p;
-    pin_rim(model, mesh, R);
-    size_t apex = nearest_node(mesh, 0.0, 0.0);
+    size_t apex;
+    pressurised_disc(&mesh, &model, &apex);
     TEST_OK(fin_model_finalize(model));
     fin_newton_settings s;
     fin_newton_settings_default(&s);
@@ -334,21 +342,11 @@ static int trap_assemble(void *context, const fin_model *model, const double *st
 
 static void trapped_disc(int trapped, double *apex_w, fin_newton_result *r, predictor_trap *trap)
 {
-    const double R = 5.0;
     fin_mesh *mesh = NULL;
     fin_model *model = NULL;
     memset(r, 0, sizeof *r);
-    TEST_OK(test_mesh_disc(R, 4, 4, 0, &mesh));
-    TEST_OK(fin_model_create(mesh, &model));
-    fin_material mat;
-    memset(&mat, 0, sizeof mat);
-    mat.model = FIN_MATERIAL_NEO_HOOKEAN;
-    mat.mu = 0.04;
-    mat.lambda = 0.04;
-    TEST_OK(fin_model_set_section(model, 0, 0.2, 0.0, 2, &mat));
-    model->pressure = 0.002;
-    pin_rim(model, mesh, R);
-    size_t apex = nearest_node(mesh, 0.0, 0.0);
+    size_t apex;
+    pressurised_disc(&mesh, &model, &apex);
     if (trapped)
         TEST_OK(fin_model_add_hook(model, trap_assemble, trap, 0));
     TEST_OK(fin_model_finalize(model));

@@ -102,6 +102,43 @@ static double tangent_fd_error(const fin_enforce_target *target, const double x[
     return worst;
 }
 
+/* Tangent against central differences on @p trials warped faces (the flat face
+ * moved by up to +-0.1 per coordinate, rand() seeded with @p seed) under the
+ * tilted plane of @p t, multipliers 0.01 (q + 1) and starting gaps @p gap_start. */
+static void check_tangent_trials(const plane_target *t, unsigned seed, int trials, double gap_start,
+                                 const char *what)
+{
+    srand(seed);
+    for (int trial = 0; trial < trials; trial++) {
+        double x[12];
+        for (int i = 0; i < 12; i++)
+            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
+        fin_enforce_point points[4];
+        memset(points, 0, sizeof points);
+        for (int q = 0; q < 4; q++) {
+            points[q].lambda = 0.01 * (q + 1);
+            points[q].gap_start = gap_start;
+        }
+        double f[12], K[144];
+        TEST_CHECK(fin_enforce_face(&t->target, x, 3.0, points, f, K) == 4, "all points hit");
+        double max_k, worst = tangent_fd_error(&t->target, x, 3.0, points, K, &max_k);
+        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
+        TEST_CHECK(worst <= 1e-6 * max_k, "%s, trial %d: tangent vs central differences %.3g (max |K| %.3g)", what,
+                   trial, worst, max_k);
+    }
+}
+
+/* Area of the planar flat_face by the shoelace formula. */
+static double flat_face_area(void)
+{
+    double area = 0.0;
+    for (int a = 0; a < 4; a++) {
+        int b = (a + 1) % 4;
+        area += 0.5 * (flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1]);
+    }
+    return area;
+}
+
 /* Flat face under a parallel plane at distance 0.7: g = 0.7 everywhere, the
  * total force is eps g A along +z (closed form). */
 static void test_enforce_parallel_plane(void)
@@ -117,13 +154,7 @@ static void test_enforce_parallel_plane(void)
         TEST_CLOSE(points[q].gap, 0.7, 1e-14, 0, "exact plane: gap is the distance (round-off)");
         area += points[q].weight_area;
     }
-    /* area of the planar quad by the shoelace formula */
-    double shoelace = 0;
-    for (int a = 0; a < 4; a++) {
-        int b = (a + 1) % 4;
-        shoelace += flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1];
-    }
-    shoelace *= 0.5;
+    double shoelace = flat_face_area();
     TEST_CLOSE(area, shoelace, 1e-13, 0, "2x2 Gauss integrates the bilinear area exactly");
     double total[3] = {0, 0, 0};
     for (int a = 0; a < 4; a++)
@@ -178,23 +209,7 @@ static void test_enforce_tangent_fd(void)
 {
     plane_target t;
     TEST_OK(plane_target_create(&t, 0.8, 0.25, 0, 10.0));
-    srand(7);
-    for (int trial = 0; trial < 5; trial++) {
-        double x[12];
-        for (int i = 0; i < 12; i++)
-            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
-        fin_enforce_point points[4];
-        for (int q = 0; q < 4; q++) {
-            memset(&points[q], 0, sizeof points[q]);
-            points[q].lambda = 0.01 * (q + 1);
-        }
-        double f[12], K[144];
-        TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
-        double max_k, worst = tangent_fd_error(&t.target, x, 3.0, points, K, &max_k);
-        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
-        TEST_CHECK(worst <= 1e-6 * max_k, "trial %d: tangent vs central differences %.3g (max |K| %.3g)", trial,
-                   worst, max_k);
-    }
+    check_tangent_trials(&t, 7, 5, 0.0, "linear gap");
     fin_bvh_destroy(&t.bvh);
 }
 
@@ -208,11 +223,7 @@ static void test_enforce_gap_saturation(void)
     plane_target t;
     TEST_OK(plane_target_create(&t, 0.7, 0.0, 0, 5.0));
     const double eps = 2.0, gs = 0.3;
-    double area = 0.0;
-    for (int a = 0; a < 4; a++) {
-        int b = (a + 1) % 4;
-        area += 0.5 * (flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1]);
-    }
+    double area = flat_face_area();
     const double scales[2] = {gs, 100.0};
     for (int k = 0; k < 2; k++) {
         t.target.gap_saturation = scales[k];
@@ -231,23 +242,7 @@ static void test_enforce_gap_saturation(void)
     fin_bvh_destroy(&t.bvh);
     TEST_OK(plane_target_create(&t, 0.8, 0.25, 0, 10.0));
     t.target.gap_saturation = 0.5;
-    srand(11);
-    for (int trial = 0; trial < 5; trial++) {
-        double x[12];
-        for (int i = 0; i < 12; i++)
-            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
-        fin_enforce_point points[4];
-        for (int q = 0; q < 4; q++) {
-            memset(&points[q], 0, sizeof points[q]);
-            points[q].lambda = 0.01 * (q + 1);
-        }
-        double f[12], K[144];
-        TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
-        double max_k, worst = tangent_fd_error(&t.target, x, 3.0, points, K, &max_k);
-        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
-        TEST_CHECK(worst <= 1e-6 * max_k, "trial %d: saturated tangent vs central differences %.3g (max |K| %.3g)",
-                   trial, worst, max_k);
-    }
+    check_tangent_trials(&t, 11, 5, 0.0, "saturated gap");
     fin_bvh_destroy(&t.bvh);
 }
 
@@ -260,11 +255,7 @@ static void test_enforce_target_ramp(void)
 {
     plane_target t;
     TEST_OK(plane_target_create(&t, 0.7, 0.0, 0, 5.0));
-    double area = 0.0;
-    for (int a = 0; a < 4; a++) {
-        int b = (a + 1) % 4;
-        area += 0.5 * (flat_face[3 * a] * flat_face[3 * b + 1] - flat_face[3 * b] * flat_face[3 * a + 1]);
-    }
+    double area = flat_face_area();
     const double shares[3] = {1.0, 0.5, 0.0};
     for (int k = 0; k < 3; k++) {
         t.target.start_share = shares[k];
@@ -281,22 +272,7 @@ static void test_enforce_target_ramp(void)
     fin_bvh_destroy(&t.bvh);
     TEST_OK(plane_target_create(&t, 0.8, 0.25, 0, 10.0));
     t.target.start_share = 0.6;
-    srand(5);
-    for (int trial = 0; trial < 3; trial++) {
-        double x[12];
-        for (int i = 0; i < 12; i++)
-            x[i] = flat_face[i] + 0.2 * ((double)rand() / RAND_MAX - 0.5);
-        fin_enforce_point points[4];
-        memset(points, 0, sizeof points);
-        for (int q = 0; q < 4; q++)
-            points[q].gap_start = 0.3;
-        double f[12], K[144];
-        TEST_CHECK(fin_enforce_face(&t.target, x, 3.0, points, f, K) == 4, "all points hit");
-        double max_k, worst = tangent_fd_error(&t.target, x, 3.0, points, K, &max_k);
-        /* central differences, h = 1e-6: truncation ~1e-12, so 1e-6 of max |K| */
-        TEST_CHECK(worst <= 1e-6 * max_k, "trial %d: tangent with a target ramp vs central differences %.3g", trial,
-                   worst);
-    }
+    check_tangent_trials(&t, 5, 3, 0.3, "target ramp");
     fin_bvh_destroy(&t.bvh);
 }
 
