@@ -42,9 +42,12 @@ int fin_error(int status, const char *format, ...)
     return status;
 }
 
+/* Under a capture only warnings are held back (with the errors): progress and
+ * verbose lines still print, so a captured long solve (an AL pass of
+ * finesse-enforce) shows that it is working. */
 static void log_message(int min_level, const char *kind, const char *format, va_list args)
 {
-    if (log_level < min_level || log_capture_only)
+    if (log_level < min_level || (log_capture_only && kind))
         return;
     FILE *stream = kind ? stderr : stdout;
     if (kind)

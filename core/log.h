@@ -47,7 +47,8 @@ void fin_log_init(const char *program);
 void fin_log_set_verbosity(int level);
 int fin_log_verbosity(void);
 /**
- * When on, messages are only stored (fin_last_error), not printed: for tests,
+ * When on, errors are only stored (fin_last_error) and warnings dropped, not
+ * printed (progress, info and verbose lines still print): for tests,
  * and around a call whose failure the caller handles (a factorization that
  * fails cuts the Newton step: the run goes on, so nothing is printed as an
  * error).  Returns the previous setting, so that captures nest:

@@ -3,8 +3,9 @@
  * A captured fin_error() is stored (fin_last_error) and not printed; the
  * capture returns its previous setting so that a capture inside a capture
  * (finesse-enforce captures its Newton solves, Newton captures its
- * factorizations) leaves the outer one on.  stderr is sent to a file to see
- * what is printed.
+ * factorizations) leaves the outer one on; warnings are held back too, while
+ * progress lines (stdout) still print.  stderr is sent to a file to see what
+ * is printed.
  */
 #include "log.h"
 #include "test.h"
@@ -50,6 +51,14 @@ static void raise_nested(void)
     fin_log_capture(outer);
 }
 
+static void info_under_capture(void)
+{
+    int was = fin_log_capture(1);
+    fin_info("progress line %d", 4); /* to stdout, not stderr */
+    fin_warning("held back %d", 5);
+    fin_log_capture(was);
+}
+
 static void test_capture_nests(void)
 {
     fin_log_capture(0);
@@ -57,6 +66,7 @@ static void test_capture_nests(void)
     TEST_CHECK(stderr_bytes(raise_nested) == 0, "errors inside nested captures are not printed");
     TEST_CHECK(strcmp(fin_last_error(), "outer 3") == 0, "last error kept: '%s'", fin_last_error());
     TEST_CHECK(fin_log_capture(0) == 0, "capture off again after the nested pair");
+    TEST_CHECK(stderr_bytes(info_under_capture) == 0, "a warning under a capture is not printed");
 }
 
 TEST_MAIN(TEST(test_capture_nests))
