@@ -559,15 +559,8 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                  * hardly moves will not converge in the iterations left (seen on a
                  * leaflet that the predictor pushed 1.9 mm through another: eta 1e-4 to
                  * 0.06, |R| down by 0.02 % per iteration for 24 iterations, then the cut
-                 * anyway): cut the step now */
+                 * anyway): cut the step now, unless this iterate converged (below) */
                 stalled = eta < STALL_ETA && rnorm > (1.0 - STALL_DROP) * r_previous ? stalled + 1 : 0;
-                if (stalled >= STALL_ITERATIONS) {
-                    snprintf(reason, sizeof reason,
-                             "line search stalled (eta below %g and |R| down by less than %g %% in each "
-                             "of the last %d iterations, |R| %.3g)",
-                             STALL_ETA, 100 * STALL_DROP, STALL_ITERATIONS, rnorm);
-                    break;
-                }
                 /* at the round-off floor of the residual the energy norm is round-off too */
                 int at_floor = rnorm <= 1e-10 * info.force_scale;
                 /* the step's reference residual: its first, but at most 1e3 times the largest
@@ -632,6 +625,13 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     converged = 1;
                     fin_model_accept(m);
                     FIN_TRY(fin_model_accept_contact(m));
+                    break;
+                }
+                if (stalled >= STALL_ITERATIONS) {
+                    snprintf(reason, sizeof reason,
+                             "line search stalled (eta below %g and |R| down by less than %g %% in each "
+                             "of the last %d iterations, |R| %.3g)",
+                             STALL_ETA, 100 * STALL_DROP, STALL_ITERATIONS, rnorm);
                     break;
                 }
                 if (m->contact) {
