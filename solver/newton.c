@@ -300,7 +300,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
         /* predictor fallbacks of this step: 0 the usual predictor; dynamic: order 2 -> 1 -> 0,
          * static: extrapolation -> none */
         int predictor_fallback = 0, predictor_failed = 0;
-        const int max_fallback = integrator ? 2 : (extrapolate && have_previous ? 1 : 0);
+        const int max_fallback = integrator ? 2 : (extrapolate && have_previous && dt_previous > 0.0 ? 1 : 0);
         memcpy(alpha_start, m->alpha, m->n_elements * sizeof *alpha_start);
         for (;;) { /* attempts */
             if (t + dt > t_end - 1e-9 * t_end)
