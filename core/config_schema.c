@@ -206,7 +206,8 @@ const fin_config_key fin_config_schema[] = {
     BOOL("enforce", "augmented", "yes", "Augmented-Lagrangian passes after the penalty solution."),
     REAL("enforce", "al_tolerance", NONE, "0.01", "(0,1]", "Relative change of the multiplier norm that ends the augmentations (paper: 1e-3 to 1e-1)."),
     INT("enforce", "max_augmentations", "20", "[0,inf)", "Most augmented-Lagrangian passes."),
-    WORDS("enforce", "omit_regions", "commissure", "commissure|coaptation|belly", "Regions (comma-separated tags) that get no enforcement traction; empty: none."),
+    WORDS("enforce", "omit_regions", "commissure", "commissure|coaptation|belly|annulus", "Regions (comma-separated tags) that get no enforcement traction; empty: none. annulus: the band of annulus_rows rows of faces along the annulus (point tag annulus), where the prescribed annulus and the target's edge can disagree."),
+    INT("enforce", "annulus_rows", "1", "[1,inf)", "Rows of faces in the annulus band of omit_regions (1: the faces with a node on the annulus)."),
 
     /* --- [metrics]: BLDM and strain statistics (paper Section 2.3.4, Appendix A). */
     REAL("metrics", "within_tolerance", NONE, "0.03", POSITIVE, "Strain error counted as within tolerance (paper: +-0.03)."),

@@ -98,6 +98,27 @@ double fin_geom_quad_normal(const double *a, const double *b, const double *c, c
     return area;
 }
 
+int fin_geom_quad_folded(const double *a, const double *b, const double *c, const double *d)
+{
+    const double *x[4] = {a, b, c, d};
+    double centre[3];
+    fin_geom_quad_area_vector(a, b, c, d, centre);
+    if (fin_geom_dot(centre, centre) == 0)
+        return 1; /* no normal at the centre: a symmetric bow-tie, or a collapsed cell */
+    for (int k = 0; k < 4; k++) {
+        const double *p = x[k], *next = x[(k + 1) % 4], *previous = x[(k + 3) % 4];
+        double e1[3], e2[3], m[3];
+        for (int j = 0; j < 3; j++) {
+            e1[j] = next[j] - p[j];
+            e2[j] = previous[j] - p[j];
+        }
+        fin_geom_cross(e1, e2, m);
+        if (fin_geom_dot(m, centre) < 0)
+            return 1;
+    }
+    return 0;
+}
+
 void fin_geom_quad_centroid(const double *a, const double *b, const double *c, const double *d,
                             double *out)
 {

@@ -94,6 +94,15 @@ double fin_geom_quad_area(const double *a, const double *b, const double *c, con
 double fin_geom_quad_normal(const double *a, const double *b, const double *c, const double *d,
                             double *normal);
 
+/**
+ * 1 if the bilinear quad a b c d is folded, a bow-tie or a dart: the normal at
+ * some corner, (x_next - x_k) x (x_previous - x_k), points against the normal
+ * at the centre, (c - a) x (d - b), so that the map from the parent square is
+ * not one-to-one (its Jacobian changes sign inside the cell), or the centre
+ * normal is zero (a symmetric bow-tie, a collapsed cell).  0 otherwise.
+ */
+int fin_geom_quad_folded(const double *a, const double *b, const double *c, const double *d);
+
 /** Vertex centroid (a + b + c + d) / 4 (the bilinear cell's centre point). */
 void fin_geom_quad_centroid(const double *a, const double *b, const double *c, const double *d,
                             double *out);

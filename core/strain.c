@@ -153,18 +153,7 @@ int fin_strain_at(int n, const double *reference, const double *current, double 
 /* Quad corner normals must agree with the centre normal (no bow-tie, no fold). */
 static int quad_folded(const double *x)
 {
-    double c1[3], c2[3], nc[3];
-    base_vectors(4, x, 0, 0, c1, c2);
-    fin_geom_cross(c1, c2, nc);
-    static const double corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    for (int k = 0; k < 4; k++) {
-        double a[3], b[3], m[3];
-        base_vectors(4, x, corner[k][0], corner[k][1], a, b);
-        fin_geom_cross(a, b, m);
-        if (fin_geom_dot(m, nc) < 0)
-            return 1;
-    }
-    return 0;
+    return fin_geom_quad_folded(x, x + 3, x + 6, x + 9);
 }
 
 static double cell_reference_area(int n, const double *x, double *area_vector)

@@ -25,7 +25,8 @@
  * that would pass lambda = 1 is replaced by a load-controlled step to 1,
  * which ends the run.  Convergence: ||R|| <= rtol max(||R_first||, 1e-3
  * R_ref) or the assembled residual's round-off floor 1e-10 sqrt(sum |f_e|^2),
- * together with ||delta|| <= dtol ||dq|| (settings.displacement_tolerance).
+ * together with ||delta|| <= dtol ||dq|| (settings.displacement_tolerance);
+ * a converged state with a folded quad (fin_model_first_folded) is cut.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -237,6 +238,14 @@ int fin_arc_length_solve(fin_model *m, const fin_newton_settings *s, fin_newton_
                 int residual_ok = rnorm <= fmax(s->residual_tolerance * fmax(R_first, 1e-3 * R_ref),
                                                 1e-10 * info.force_scale);
                 if (iteration > 1 && residual_ok && last_delta <= s->displacement_tolerance * dq_norm) {
+                    int64_t folded = fin_model_first_folded(m, w.q);
+                    if (folded >= 0) {
+                        worst = folded;
+                        snprintf(reason, sizeof reason,
+                                 "element %lld is folded at the converged state (a corner's Jacobian "
+                                 "opposes the centre's)", (long long)folded);
+                        goto failed;
+                    }
                     converged = 1;
                     break;
                 }

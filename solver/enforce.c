@@ -152,6 +152,7 @@ static int run(const enforce_ctrl *c)
         .tension = fin_config_bool(cfg, "enforce", "tension"),
         .gap_saturation = fin_config_real(cfg, "enforce", "gap_saturation"),
         .ramp_target = fin_config_bool(cfg, "enforce", "ramp_target"),
+        .annulus_rows = (int)fin_config_int(cfg, "enforce", "annulus_rows"),
     };
     FIN_TRY(fin_enforcement_create(forward, model, c->target_path,
                                    fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));

@@ -39,9 +39,59 @@ static int region_listed(const char *list, const char *name)
     return 0;
 }
 
-/* Mark faces whose tag array (cell array, or all-points-tagged point array) is set. */
-static int mark_omitted(const fin_mesh *mesh, const char *omit_regions, unsigned char *active)
+/* Mark the annulus band: the faces with a node on the annulus (point tag "annulus"),
+ * then rows - 1 more rings of faces, each the faces that share a node with the last. */
+static int mark_annulus_band(const fin_mesh *mesh, int rows, unsigned char *active)
 {
+    const fin_array *tag = fin_mesh_point_array(mesh, "annulus");
+    if (!tag || tag->type != FIN_ARRAY_INT) {
+        fin_warning("[enforce] omit_regions names annulus, but the mesh has no point tag \"annulus\": "
+                    "nothing omitted for it");
+        return FIN_OK;
+    }
+    unsigned char *in_band = fin_calloc(mesh->n_points ? mesh->n_points : 1, 1);
+    unsigned char *band = fin_calloc(mesh->n_cells ? mesh->n_cells : 1, 1);
+    if (!in_band || !band) {
+        fin_free(in_band);
+        fin_free(band);
+        return fin_error(FIN_ERR_MEMORY, "out of memory (annulus band of %zu cells)", mesh->n_cells);
+    }
+    for (size_t p = 0; p < mesh->n_points; p++)
+        in_band[p] = tag->ints[(size_t)tag->components * p] != 0;
+    for (int row = 0; row < rows; row++) {
+        for (size_t c = 0; c < mesh->n_cells; c++) {
+            const int64_t *ids = fin_mesh_cell_points(mesh, c);
+            for (size_t k = 0; k < fin_mesh_cell_size(mesh, c); k++)
+                if (in_band[ids[k]] == 1)
+                    band[c] = 1;
+        }
+        for (size_t c = 0; c < mesh->n_cells; c++) { /* the band's nodes seed the next row */
+            if (!band[c])
+                continue;
+            const int64_t *ids = fin_mesh_cell_points(mesh, c);
+            for (size_t k = 0; k < fin_mesh_cell_size(mesh, c); k++)
+                if (!in_band[ids[k]])
+                    in_band[ids[k]] = 2;
+        }
+        for (size_t p = 0; p < mesh->n_points; p++)
+            if (in_band[p] == 2)
+                in_band[p] = 1;
+    }
+    for (size_t c = 0; c < mesh->n_cells; c++)
+        if (band[c])
+            active[c] = 0;
+    fin_free(in_band);
+    fin_free(band);
+    return FIN_OK;
+}
+
+/* Mark faces whose tag array (cell array, or all-points-tagged point array) is set,
+ * and the annulus band (annulus_rows rows of faces from the annulus). */
+static int mark_omitted(const fin_mesh *mesh, const char *omit_regions, int annulus_rows,
+                        unsigned char *active)
+{
+    if (region_listed(omit_regions, "annulus"))
+        FIN_CALL(mark_annulus_band(mesh, annulus_rows, active));
     const char *known[] = {"commissure", "coaptation", "belly"};
     for (size_t k = 0; k < sizeof known / sizeof known[0]; k++) {
         if (!region_listed(omit_regions, known[k]))
@@ -73,12 +123,12 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     fin_enforcement *e = NULL;
     *out = NULL;
     if (!(settings->penalty >= 0.0) || !(settings->penalty_scale > 0.0) ||
-        !(settings->search_radius > 0.0) || !(settings->gap_saturation >= 0.0))
+        !(settings->search_radius > 0.0) || !(settings->gap_saturation >= 0.0) || settings->annulus_rows < 1)
         return fin_error(FIN_ERR_USAGE,
-                         "[enforce] penalty must be >= 0, penalty_scale > 0, search_radius > 0 and "
-                         "gap_saturation >= 0 (got %g MPa/mm, %g, %g mm, %g mm)",
+                         "[enforce] penalty must be >= 0, penalty_scale > 0, search_radius > 0, "
+                         "gap_saturation >= 0 and annulus_rows >= 1 (got %g MPa/mm, %g, %g mm, %g mm, %d)",
                          settings->penalty, settings->penalty_scale, settings->search_radius,
-                         settings->gap_saturation);
+                         settings->gap_saturation, settings->annulus_rows);
     if (mesh->n_cells != model->n_elements)
         return fin_error(FIN_ERR_INTERNAL, "enforcement: mesh has %zu cells, model %zu elements",
                          mesh->n_cells, model->n_elements);
@@ -110,7 +160,7 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     memset(e->active, 1, e->n_faces);
     for (size_t q = 0; q < 4 * e->n_faces; q++)
         e->points[q].triangle = -1; /* no hit yet */
-    FIN_TRY(mark_omitted(mesh, omit_regions ? omit_regions : "", e->active));
+    FIN_TRY(mark_omitted(mesh, omit_regions ? omit_regions : "", settings->annulus_rows, e->active));
     /* automatic penalty E/h from the first section */
     double youngs = 0.0, poisson = 0.0;
     fin_material_small_strain(&model->sections[0].material, &youngs, &poisson);

@@ -33,6 +33,7 @@ typedef struct fin_enforcement_settings {
     int tension;           /* 1: attractive and repulsive; 0: only g < 0 */
     double gap_saturation; /* mm: traction eps g_s tanh(g / g_s); 0: eps g */
     int ramp_target;       /* with ramp: ramp the target in (full eps on g - (1 - r) g_0), not eps */
+    int annulus_rows;      /* rows of faces in the "annulus" omitted region (>= 1) */
 } fin_enforcement_settings;
 
 typedef struct fin_enforcement {

@@ -21,6 +21,7 @@
  */
 #include "model.h"
 
+#include "geom.h"
 #include "log.h"
 #include "pressure.h"
 
@@ -587,6 +588,22 @@ int fin_model_assemble(fin_model *model, const double *state, double lambda, dou
 void fin_model_accept(fin_model *model)
 {
     memcpy(model->alpha, model->alpha_trial, model->n_elements * sizeof *model->alpha);
+}
+
+int64_t fin_model_first_folded(const fin_model *model, const double *state)
+{
+    for (size_t e = 0; e < model->n_elements; e++) {
+        const int64_t *nodes = model->conn + 4 * e;
+        if (nodes[3] == nodes[2])
+            continue; /* a triangle cannot fold */
+        double x[4][3];
+        for (int k = 0; k < 4; k++)
+            for (int d = 0; d < 3; d++)
+                x[k][d] = model->X[3 * nodes[k] + d] + state[6 * nodes[k] + d];
+        if (fin_geom_quad_folded(x[0], x[1], x[2], x[3]))
+            return (int64_t)e;
+    }
+    return -1;
 }
 
 int fin_model_predict_directors(const fin_model *model, double *state)

@@ -207,6 +207,15 @@ int fin_model_predict_directors(const fin_model *model, double *state);
 /** Accept the last assembly's EAS parameters as the converged state. */
 void fin_model_accept(fin_model *model);
 
+/**
+ * First quad element whose mid-surface at @p state (6n dofs) is folded, a
+ * bow-tie or a dart (fin_geom_quad_folded), or -1 if none.  The shell is
+ * integrated at its 2x2 points, which can all stay valid while a corner's
+ * Jacobian has turned; the strain output refuses such a cell, so the solver
+ * does not accept a state that has one.
+ */
+int64_t fin_model_first_folded(const fin_model *model, const double *state);
+
 /** 1 if the tangent may be unsymmetric (follower pressure or an unsymmetric hook present). */
 int fin_model_unsymmetric(const fin_model *model);
 

@@ -42,7 +42,9 @@
  * predictor q_n + dt v_n + dt^2/2 a_n after a contact impact, or the static
  * extrapolation), the same step is tried from the lower-order predictors
  * (q_n + dt v_n, then q_n; static: no extrapolation) before it is cut
- * (result->predictor_fallbacks).  A step that fails (an evaluation or
+ * (result->predictor_fallbacks).  A converged state with a folded quad
+ * (fin_model_first_folded: its Gauss points can all be valid while a corner's
+ * Jacobian has turned) is not accepted: the step is cut.  A step that fails (an evaluation or
  * factorization fails, NaN, more than max_iterations) is restarted from its
  * start with dt * cut; a step that took <= target_iterations lets the next
  * grow by `grow` up to max_step.  Below min_step the solve stops with
@@ -621,6 +623,14 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                                 continue;
                             }
                         }
+                    }
+                    int64_t folded = fin_model_first_folded(m, q);
+                    if (folded >= 0) {
+                        worst = folded;
+                        snprintf(reason, sizeof reason,
+                                 "element %lld is folded at the converged state (a corner's Jacobian "
+                                 "opposes the centre's)", (long long)folded);
+                        break;
                     }
                     converged = 1;
                     fin_model_accept(m);

@@ -184,5 +184,74 @@ static void test_geom_plane_and_eigen(void)
     }
 }
 
+/* Jacobian of the bilinear map of a planar quad (points in the x-y plane) at (xi, eta). */
+static double planar_quad_jacobian(const double x[4][3], double xi, double eta)
+{
+    double dxi[4] = {-(1 - eta), (1 - eta), (1 + eta), -(1 + eta)};
+    double deta[4] = {-(1 - xi), -(1 + xi), (1 + xi), (1 - xi)};
+    double g1[2] = {0, 0}, g2[2] = {0, 0};
+    for (int k = 0; k < 4; k++)
+        for (int d = 0; d < 2; d++) {
+            g1[d] += 0.25 * dxi[k] * x[k][d];
+            g2[d] += 0.25 * deta[k] * x[k][d];
+        }
+    return g1[0] * g2[1] - g1[1] * g2[0];
+}
+
+static void test_geom_quad_folded(void)
+{
+    /* named cases: square, bow-tie (two nodes swapped), dart (one node pushed past the diagonal) */
+    double square[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    double bowtie[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    double dart[4][3] = {{0, 0, 0}, {1, 0, 0}, {0.3, 0.3, 0}, {0, 1, 0}};
+    double warped[4][3] = {{0, 0, 0.4}, {1, 0, -0.4}, {1, 1, 0.4}, {0, 1, -0.4}};
+    TEST_CHECK(!fin_geom_quad_folded(square[0], square[1], square[2], square[3]), "square is not folded");
+    TEST_CHECK(fin_geom_quad_folded(bowtie[0], bowtie[1], bowtie[2], bowtie[3]), "bow-tie is folded");
+    TEST_CHECK(fin_geom_quad_folded(dart[0], dart[1], dart[2], dart[3]), "dart is folded");
+    TEST_CHECK(!fin_geom_quad_folded(warped[0], warped[1], warped[2], warped[3]),
+               "a warped quad whose projection is convex is not folded");
+    /* Random planar quads against the Jacobian sampled on a 21 x 21 grid of the parent
+     * square: for a planar bilinear quad det J is linear in xi and in eta, so its
+     * smallest value is at a corner and the corner test is exact; a quad whose sampled
+     * det J has both signs must be called folded and one with one sign not.  Quads with
+     * |det J| < 1e-9 somewhere on the grid are skipped (the sign there is rounding). */
+    int folded_seen = 0, fine_seen = 0;
+    for (int trial = 0; trial < 2000; trial++) {
+        double x[4][3];
+        for (int k = 0; k < 4; k++) {
+            x[k][0] = 2 * uniform() - 1;
+            x[k][1] = 2 * uniform() - 1;
+            x[k][2] = 0;
+        }
+        double lo = INFINITY, hi = -INFINITY, smallest = INFINITY;
+        for (int i = 0; i <= 20; i++)
+            for (int j = 0; j <= 20; j++) {
+                double det = planar_quad_jacobian(x, -1 + 0.1 * i, -1 + 0.1 * j);
+                lo = fmin(lo, det);
+                hi = fmax(hi, det);
+                smallest = fmin(smallest, fabs(det));
+            }
+        if (smallest < 1e-9)
+            continue;
+        int expected = lo < 0 && hi > 0;
+        /* the same quad turned out of the x-y plane: the test must not depend on the frame */
+        double r[4][3];
+        for (int k = 0; k < 4; k++) {
+            r[k][0] = 0.6 * x[k][0] + 0.8 * x[k][2] + 3.0;
+            r[k][1] = x[k][1] - 2.0;
+            r[k][2] = -0.8 * x[k][0] + 0.6 * x[k][2] + 1.0;
+        }
+        TEST_CHECK(fin_geom_quad_folded(x[0], x[1], x[2], x[3]) == expected,
+                   "trial %d: corner test %d, sampled Jacobian says %d", trial,
+                   fin_geom_quad_folded(x[0], x[1], x[2], x[3]), expected);
+        TEST_CHECK(fin_geom_quad_folded(r[0], r[1], r[2], r[3]) == expected, "trial %d: rotated", trial);
+        folded_seen += expected;
+        fine_seen += !expected;
+    }
+    TEST_CHECK(folded_seen > 100 && fine_seen > 100, "both kinds sampled (%d folded, %d not)", folded_seen,
+               fine_seen);
+}
+
 TEST_MAIN(TEST(test_geom_closest_point_optimality), TEST(test_geom_ray_hits),
-          TEST(test_geom_ray_edges_watertight), TEST(test_geom_areas_normals), TEST(test_geom_plane_and_eigen))
+          TEST(test_geom_ray_edges_watertight), TEST(test_geom_areas_normals), TEST(test_geom_plane_and_eigen),
+          TEST(test_geom_quad_folded))

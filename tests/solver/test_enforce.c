@@ -396,6 +396,46 @@ static void test_enforce_omitted_region(void)
     fin_mesh_destroy(&m);
 }
 
+/* (c2) the annulus band: the plate's annulus is its boundary (point tag "annulus"),
+ * so with annulus_rows = R the omitted faces are the R outer rings of the 10 x 10
+ * cells (enforced: (10 - 2R)^2) and the omitted nodes, those all of whose faces
+ * are omitted, the nodes within R - 1 cells of the edge (x or y <= R - 1 or >= 11 - R). */
+static void test_enforce_annulus_band(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], ini[512], out[512], log[8192], sets[256];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    snprintf(target, sizeof target, "%s/plane-band.stl", dir);
+    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 7, 0));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    for (int rows = 1; rows <= 2; rows++) {
+        snprintf(out, sizeof out, "%s/band%d.vtkhdf", dir, rows);
+        snprintf(sets, sizeof sets,
+                 "--set enforce.omit_regions=annulus --set enforce.annulus_rows=%d "
+                 "--set enforce.max_augmentations=1",
+                 rows);
+        int rc = run_enforce(log, sizeof log, forward, target, ini, out, sets);
+        TEST_CHECK(rc == 0, "rows %d: exit %d: %s", rows, rc, log);
+        fin_mesh *m = NULL;
+        TEST_OK(read_result(out, &m));
+        const fin_array *om = point_array(m, "enforce_omitted");
+        TEST_CHECK(om != NULL, "enforce_omitted missing");
+        for (size_t a = 0; a < m->n_points; a++) {
+            double x = m->points[3 * a], y = m->points[3 * a + 1], lo = rows - 1 + 1e-9,
+                   hi = PLATE_L - (rows - 1) - 1e-9;
+            int expect = x < lo || y < lo || x > hi || y > hi;
+            TEST_CHECK(om->ints[a] == expect, "rows %d: node (%g, %g): enforce_omitted %d, expected %d", rows,
+                       x, y, om->ints[a], expect);
+        }
+        json_t *meta = json_object_get(m->metadata, "enforce");
+        long long enforced = (long long)json_integer_value(json_object_get(meta, "faces_enforced"));
+        TEST_CHECK(enforced == (PLATE_N - 2 * rows) * (PLATE_N - 2 * rows), "rows %d: faces_enforced %lld",
+                   rows, enforced);
+        fin_mesh_destroy(&m);
+    }
+}
+
 /* (d) a target covering part of the plate: the rest gets no traction, the run
  * converges, and the points without a hit are counted. */
 static void test_enforce_partial_target(void)
@@ -490,5 +530,6 @@ static void test_enforce_bad_settings(void)
 }
 
 TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_output),
-          TEST(test_enforce_omitted_region), TEST(test_enforce_partial_target), TEST(test_enforce_far_target),
+          TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band), TEST(test_enforce_partial_target),
+          TEST(test_enforce_far_target),
           TEST(test_enforce_bad_settings))

@@ -338,6 +338,61 @@ static void test_lee_sacks_homogeneous_sheet(void)
     }
 }
 
-TEST_MAIN(TEST(test_lee_sacks_homogeneous_sheet), TEST(test_pressure_finite_differences), TEST(test_global_tangent_finite_differences),
+/* One unit-square quad, every translation prescribed: node (1, 1) moves by
+ * (-m, -m) over the load, a dart when it passes the diagonal (s = 1 - m < 1/2).
+ * For this planar quad det J = s + (s - 1)(xi + eta)/2 exactly (linear, corners 1, s,
+ * 2s - 1, s), so at s = 0.45 the 2x2 Gauss points keep det J >= s + (s - 1) g =
+ * 0.133 > 0 (g = 1/sqrt 3) while the corner at (1, 1) has 2s - 1 = -0.1: the element
+ * evaluates, and only the fold check can refuse the state.  m = 0.4 (s = 0.6, every
+ * corner positive) must converge, m = 0.55 must stop with the fold named. */
+static int dart_run(double m, char *message, size_t size)
+{
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    fin_newton_settings s;
+    fin_newton_result r;
+    int status = test_mesh_strip(1.0, 1.0, 1, 1, &mesh);
+    if (!status)
+        status = fin_model_create(mesh, &model);
+    fin_material mat = neo_hookean(1.0, 0.3);
+    if (!status)
+        status = fin_model_set_section(model, 0, 0.05, 0.0, 2, &mat);
+    for (size_t a = 0; !status && a < mesh->n_points; a++) {
+        int corner = mesh->points[3 * a] > 0.5 && mesh->points[3 * a + 1] > 0.5;
+        fin_model_fix(model, a, 0, corner ? -m : 0.0);
+        fin_model_fix(model, a, 1, corner ? -m : 0.0);
+        fin_model_fix(model, a, 2, 0.0);
+    }
+    if (!status)
+        status = fin_model_finalize(model);
+    fin_newton_settings_default(&s);
+    s.min_step = 1e-3;
+    fin_log_capture(1);
+    if (!status)
+        status = fin_newton_solve(model, &s, &r);
+    fin_log_capture(0);
+    snprintf(message, size, "%s", status ? fin_last_error() : "");
+    fin_clear_error();
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+    return status;
+}
+
+static void test_newton_refuses_folded_quad(void)
+{
+    quiet();
+    char message[2048];
+    int status = dart_run(0.4, message, sizeof message);
+    TEST_CHECK(status == FIN_OK, "m = 0.4 (convex quad): %s", message);
+    status = dart_run(0.55, message, sizeof message);
+    TEST_CHECK(status == FIN_ERR_CONVERGENCE, "m = 0.55 (dart): status %d, expected a convergence failure",
+               status);
+    TEST_CHECK(strstr(message, "element 0 is folded") != NULL, "the fold is named: %s", message);
+    if (getenv("TEST_NEWTON_PROBE"))
+        fprintf(stderr, "%s\n", message);
+}
+
+TEST_MAIN(TEST(test_lee_sacks_homogeneous_sheet), TEST(test_newton_refuses_folded_quad), TEST(test_pressure_finite_differences), TEST(test_global_tangent_finite_differences),
           TEST(test_newton_quadratic_convergence), TEST(test_newton_prescribed_stretch),
           TEST(test_newton_clean_failure))
