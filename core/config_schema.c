@@ -160,6 +160,7 @@ const fin_config_key fin_config_schema[] = {
     REAL("solver", "displacement_tolerance", NONE, "1e-4", POSITIVE, "Relative displacement-increment norm for convergence (FEBio dtol 1e-3)."),
     REAL("solver", "residual_tolerance", NONE, "1e-6", NONNEGATIVE, "Residual norm relative to the step's first one; 0: not checked (FEBio rtol 0)."),
     REAL("solver", "energy_tolerance", NONE, "1e-3", NONNEGATIVE, "Relative energy norm for convergence (FEBio etol 1e-2)."),
+    BOOL("solver", "refuse_folded_quads", "no", "Cut a step whose converged state has a quad folded at a corner (a dart or bow-tie whose 2x2 Gauss points are all still valid) instead of accepting it; no: accept it, and the strain output flags the cell (cell array folded)."),
     BOOL("solver", "line_search", "yes", "Backtracking line search on the Newton update (also rejects inverted elements)."),
     REAL("solver", "line_search_tolerance", NONE, "0.9", "(0,1]", "Line search acceptance ratio (FEBio lstol 0.9)."),
     CHOICE("solver", "linear_solver", "auto", "auto|cholmod|umfpack", "Sparse direct solver; auto: CHOLMOD for symmetric tangents, UMFPACK otherwise."),

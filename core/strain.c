@@ -156,6 +156,26 @@ static int quad_folded(const double *x)
     return fin_geom_quad_folded(x, x + 3, x + 6, x + 9);
 }
 
+/* 1 if the normal at one of the 2x2 Gauss points turns against the centre normal:
+ * the fold reaches the points the shell is integrated at (a bow-tie, a deep fold). */
+static int quad_folded_at_gauss_points(const double *x)
+{
+    static const double g = 0.57735026918962576451;
+    double c1[3], c2[3], centre[3];
+    base_vectors(4, x, 0, 0, c1, c2);
+    fin_geom_cross(c1, c2, centre);
+    if (fin_geom_dot(centre, centre) == 0)
+        return 1;
+    for (int q = 0; q < 4; q++) {
+        double a[3], b[3], m[3];
+        base_vectors(4, x, q == 1 || q == 2 ? g : -g, q >= 2 ? g : -g, a, b);
+        fin_geom_cross(a, b, m);
+        if (fin_geom_dot(m, centre) < 0)
+            return 1;
+    }
+    return 0;
+}
+
 static double cell_reference_area(int n, const double *x, double *area_vector)
 {
     if (n == 3)
@@ -205,7 +225,7 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
     int status = FIN_OK;
     size_t nc = mesh->n_cells, np = mesh->n_points;
     double *tensor3 = NULL, *node_sum = NULL, *normals = NULL;
-    fin_array *cE1, *cE2, *cAR, *cD1, *cD2, *cG1, *cG2, *pE1, *pE2, *pAR, *pD1, *pD2;
+    fin_array *cE1, *cE2, *cAR, *cD1, *cD2, *cG1, *cG2, *cFold, *pE1, *pE2, *pAR, *pD1, *pD2;
     FIN_TRY(fin_mesh_add_cell_array(mesh, "E1", FIN_ARRAY_REAL, 1, &cE1));
     FIN_TRY(fin_mesh_add_cell_array(mesh, "E2", FIN_ARRAY_REAL, 1, &cE2));
     FIN_TRY(fin_mesh_add_cell_array(mesh, "area_ratio", FIN_ARRAY_REAL, 1, &cAR));
@@ -213,6 +233,9 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
     FIN_TRY(fin_mesh_add_cell_array(mesh, "E2_direction", FIN_ARRAY_REAL, 3, &cD2));
     FIN_TRY(fin_mesh_add_cell_array(mesh, "E1_gauss", FIN_ARRAY_REAL, 4, &cG1));
     FIN_TRY(fin_mesh_add_cell_array(mesh, "E2_gauss", FIN_ARRAY_REAL, 4, &cG2));
+    FIN_TRY(fin_mesh_add_cell_array(mesh, "folded", FIN_ARRAY_INT, 1, &cFold));
+    memset(cFold->ints, 0, nc * sizeof *cFold->ints);
+    size_t folded = 0, first_folded = 0;
     FIN_TRY(fin_mesh_add_point_array(mesh, "E1", FIN_ARRAY_REAL, 1, &pE1));
     FIN_TRY(fin_mesh_add_point_array(mesh, "E2", FIN_ARRAY_REAL, 1, &pE2));
     FIN_TRY(fin_mesh_add_point_array(mesh, "area_ratio", FIN_ARRAY_REAL, 1, &pAR));
@@ -245,10 +268,15 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
                     goto cleanup;
                 }
             }
-        if (n == 4 && (quad_folded(X) || quad_folded(x))) {
+        if (n == 4 && (quad_folded(X) || quad_folded_at_gauss_points(x))) {
             status = fin_error(FIN_ERR_INPUT, "strain: cell %zu: %s quad is folded or a bow-tie", c,
                                quad_folded(X) ? "reference" : "current");
             goto cleanup;
+        }
+        if (n == 4 && quad_folded(x)) { /* only at a corner: the strain is defined, flag it */
+            cFold->ints[c] = 1;
+            if (folded++ == 0)
+                first_folded = c;
         }
         fin_surface_strain s;
         double T[3], f1[3], f2[3];
@@ -352,6 +380,10 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
             pD2->reals[3 * p + (size_t)d] = -sn * t1[d] + cs * t2[d];
         }
     }
+    if (folded)
+        fin_warning("strain: %zu current quad%s folded at a corner though not at the Gauss points (first: cell "
+                    "%zu); their strains are written and flagged in cell array \"folded\"",
+                    folded, folded == 1 ? " is" : "s are", first_folded);
 cleanup:
     fin_free(tensor3);
     fin_free(node_sum);

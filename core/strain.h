@@ -42,9 +42,12 @@ int fin_strain_at(int n, const double *reference, const double *current, double 
  * normal before averaging).  Gauss point order: (xi, eta) =
  * (-g,-g), (g,-g), (g,g), (-g,g), g = 1/sqrt(3).  Nodes in no cell get 0.
  * Degenerate: a reference cell with |G1 x G2| <= 1e-12 |G1| |G2| or a current
- * one collapsed the same way (FIN_ERR_NUMERIC); inverted: a quad whose
- * corner normal turns against its centre normal (bow-tie or fold, reference
- * or current).  A cell turned over as a whole (a rigid half turn) is fine.
+ * one collapsed the same way (FIN_ERR_NUMERIC); inverted: a reference quad
+ * whose corner normal turns against its centre normal (bow-tie or fold), or a
+ * current quad whose normal at a Gauss point does.  A current quad folded at a
+ * corner only (the shell's 2x2 points valid, its strains defined) is written,
+ * flagged 1 in cell array "folded" (int), and counted in one warning.  A cell
+ * turned over as a whole (a rigid half turn) is fine.
  */
 int fin_strain_mesh(fin_mesh *mesh, const double *current);
 

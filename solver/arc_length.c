@@ -26,7 +26,8 @@
  * which ends the run.  Convergence: ||R|| <= rtol max(||R_first||, 1e-3
  * R_ref) or the assembled residual's round-off floor 1e-10 sqrt(sum |f_e|^2),
  * together with ||delta|| <= dtol ||dq|| (settings.displacement_tolerance);
- * a converged state with a folded quad (fin_model_first_folded) is cut.
+ * with refuse_folded, a converged state with a folded quad (fin_model_first_folded)
+ * is cut.
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
@@ -238,7 +239,7 @@ int fin_arc_length_solve(fin_model *m, const fin_newton_settings *s, fin_newton_
                 int residual_ok = rnorm <= fmax(s->residual_tolerance * fmax(R_first, 1e-3 * R_ref),
                                                 1e-10 * info.force_scale);
                 if (iteration > 1 && residual_ok && last_delta <= s->displacement_tolerance * dq_norm) {
-                    int64_t folded = fin_model_first_folded(m, w.q);
+                    int64_t folded = s->refuse_folded ? fin_model_first_folded(m, w.q) : -1;
                     if (folded >= 0) {
                         worst = folded;
                         snprintf(reason, sizeof reason,

@@ -42,9 +42,9 @@
  * predictor q_n + dt v_n + dt^2/2 a_n after a contact impact, or the static
  * extrapolation), the same step is tried from the lower-order predictors
  * (q_n + dt v_n, then q_n; static: no extrapolation) before it is cut
- * (result->predictor_fallbacks).  A converged state with a folded quad
- * (fin_model_first_folded: its Gauss points can all be valid while a corner's
- * Jacobian has turned) is not accepted: the step is cut.  A step that fails (an evaluation or
+ * (result->predictor_fallbacks).  With refuse_folded, a converged state with a
+ * folded quad (fin_model_first_folded: its Gauss points can all be valid while a
+ * corner's Jacobian has turned) is not accepted: the step is cut.  A step that fails (an evaluation or
  * factorization fails, NaN, more than max_iterations) is restarted from its
  * start with dt * cut; a step that took <= target_iterations lets the next
  * grow by `grow` up to max_step.  Below min_step the solve stops with
@@ -624,7 +624,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                             }
                         }
                     }
-                    int64_t folded = fin_model_first_folded(m, q);
+                    int64_t folded = s->refuse_folded ? fin_model_first_folded(m, q) : -1;
                     if (folded >= 0) {
                         worst = folded;
                         snprintf(reason, sizeof reason,

@@ -42,6 +42,8 @@ typedef struct fin_newton_settings {
     int n_stops;
     int max_retries;               /* consecutive cuts of one step before giving up (0: no limit) */
     long max_steps;                /* most accepted steps (0: no limit) */
+    int refuse_folded;             /* 1: a converged state with a quad folded at a corner
+                                      (fin_model_first_folded) is cut, not accepted */
     double time_limit;             /* s of wall time (0: no limit) */
     /* NULL: static analysis.  Otherwise implicit dynamics; initial_step, min_step and
      * max_step are then ignored in favour of dynamic->dt_initial, dt_min, dt_max (s). */

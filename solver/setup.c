@@ -369,6 +369,7 @@ void fin_setup_newton_settings(const fin_config *cfg, fin_newton_settings *s)
     }
     s->max_retries = (int)fin_config_int(cfg, "solver", "max_retries");
     s->max_steps = (long)fin_config_int(cfg, "solver", "max_steps");
+    s->refuse_folded = fin_config_bool(cfg, "solver", "refuse_folded_quads");
     s->time_limit = fin_config_real(cfg, "solver", "time_limit");
     if (strcmp(fin_config_string(cfg, "solver", "path_following"), "arc-length") == 0) {
         s->arc_length = 1;

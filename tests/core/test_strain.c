@@ -355,5 +355,57 @@ static void test_strain_allocation_torture(void)
     TEST_CHECK(succeeded, "completes once allocations succeed");
 }
 
-TEST_MAIN(TEST(test_strain_allocation_torture), TEST(test_strain_homogeneous), TEST(test_strain_gauss_points_by_directions), TEST(test_strain_direction_and_single_cell),
+/* A dart: the unit square with corner (1, 1) moved to (s, s).  det J of this planar
+ * bilinear map is s + (s - 1)(xi + eta)/2 (corners 1, s, 2s - 1, s): for s = 0.45 the
+ * corner (1, 1) is folded (-0.1) but every Gauss point has det J >= 0.45 - 0.55 g =
+ * 0.13 > 0 (g = 1/sqrt 3), so the cell is written and flagged; for s = 0.2 the Gauss
+ * point (g, g) has 0.2 - 0.8 g = -0.26: refused.  At the centre F = [g1 g2][G1 G2]^-1
+ * = [[1 + s, s - 1], [s - 1, 1 + s]] / 2, symmetric with eigenvalues 1 and s, so
+ * E1 = 0 and E2 = (s^2 - 1)/2 exactly (to rounding, 1e-14). */
+static int dart_strain(double s, fin_mesh **out)
+{
+    fin_mesh *m = NULL;
+    int status = fin_mesh_create(&m);
+    double X[12] = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+    int64_t ids[4] = {0, 1, 2, 3};
+    if (!status)
+        status = fin_mesh_set_points(m, 4, X);
+    if (!status)
+        status = fin_mesh_add_cell(m, FIN_CELL_QUAD, 4, ids);
+    double x[12];
+    memcpy(x, X, sizeof x);
+    x[6] = x[7] = s;
+    fin_log_capture(1);
+    if (!status)
+        status = fin_strain_mesh(m, x);
+    fin_log_capture(0);
+    *out = m;
+    return status;
+}
+
+static void test_strain_corner_fold_flagged(void)
+{
+    fin_mesh *m = NULL;
+    double s = 0.45;
+    int status = dart_strain(s, &m);
+    TEST_CHECK(status == FIN_OK, "dart s = 0.45 (folded at a corner only): %s", fin_last_error());
+    const fin_array *folded = fin_mesh_cell_array(m, "folded"), *e1 = fin_mesh_cell_array(m, "E1"),
+                    *e2 = fin_mesh_cell_array(m, "E2");
+    TEST_CHECK(folded && folded->type == FIN_ARRAY_INT && e1 && e2, "cell arrays folded, E1, E2");
+    TEST_CHECK(folded->ints[0] == 1, "the dart is flagged");
+    TEST_CLOSE(e1->reals[0], 0.0, 1e-14, 1e-14, "E1 at the centre: closed form 0 (rounding)");
+    TEST_CLOSE(e2->reals[0], 0.5 * (s * s - 1), 1e-14, 1e-14, "E2 at the centre: (s^2 - 1)/2 (rounding)");
+    fin_mesh_destroy(&m);
+    fin_clear_error();
+    status = dart_strain(0.2, &m);
+    TEST_CHECK(status != FIN_OK && strstr(fin_last_error(), "cell 0") && strstr(fin_last_error(), "folded"),
+               "dart s = 0.2 (a Gauss point folded): refused naming the cell: %s", fin_last_error());
+    fin_mesh_destroy(&m);
+    fin_clear_error();
+    status = dart_strain(0.7, &m); /* convex: not flagged */
+    TEST_CHECK(status == FIN_OK && fin_mesh_cell_array(m, "folded")->ints[0] == 0, "s = 0.7 not flagged");
+    fin_mesh_destroy(&m);
+}
+
+TEST_MAIN(TEST(test_strain_allocation_torture), TEST(test_strain_corner_fold_flagged), TEST(test_strain_homogeneous), TEST(test_strain_gauss_points_by_directions), TEST(test_strain_direction_and_single_cell),
           TEST(test_strain_inflated_sphere), TEST(test_strain_stretched_cylinder), TEST(test_strain_bad_cells))

@@ -344,8 +344,9 @@ static void test_lee_sacks_homogeneous_sheet(void)
  * 2s - 1, s), so at s = 0.45 the 2x2 Gauss points keep det J >= s + (s - 1) g =
  * 0.133 > 0 (g = 1/sqrt 3) while the corner at (1, 1) has 2s - 1 = -0.1: the element
  * evaluates, and only the fold check can refuse the state.  m = 0.4 (s = 0.6, every
- * corner positive) must converge, m = 0.55 must stop with the fold named. */
-static int dart_run(double m, char *message, size_t size)
+ * corner positive) must converge; m = 0.55 converges by default (refuse_folded 0:
+ * the strain output flags the cell) and with refuse_folded stops with the fold named. */
+static int dart_run(double m, int refuse, char *message, size_t size)
 {
     fin_mesh *mesh = NULL;
     fin_model *model = NULL;
@@ -367,6 +368,7 @@ static int dart_run(double m, char *message, size_t size)
         status = fin_model_finalize(model);
     fin_newton_settings_default(&s);
     s.min_step = 1e-3;
+    s.refuse_folded = refuse;
     fin_log_capture(1);
     if (!status)
         status = fin_newton_solve(model, &s, &r);
@@ -383,9 +385,11 @@ static void test_newton_refuses_folded_quad(void)
 {
     quiet();
     char message[2048];
-    int status = dart_run(0.4, message, sizeof message);
+    int status = dart_run(0.4, 1, message, sizeof message);
     TEST_CHECK(status == FIN_OK, "m = 0.4 (convex quad): %s", message);
-    status = dart_run(0.55, message, sizeof message);
+    status = dart_run(0.55, 0, message, sizeof message);
+    TEST_CHECK(status == FIN_OK, "m = 0.55 without refuse_folded: %s", message);
+    status = dart_run(0.55, 1, message, sizeof message);
     TEST_CHECK(status == FIN_ERR_CONVERGENCE, "m = 0.55 (dart): status %d, expected a convergence failure",
                status);
     TEST_CHECK(strstr(message, "element 0 is folded") != NULL, "the fold is named: %s", message);
