@@ -31,7 +31,7 @@ int fin_synth_params_default(int test_case, fin_synth_params *p)
         p->leaflet_height = 16.0;
         p->tilt = 30.0 * M_PI / 180.0;
         p->papillary_depth = 24.0;
-        p->papillary_radius = 6.0;
+        p->papillary_radius = 0.0; /* on the axis, below the coaptation line (configs/tc2.ini) */
         p->chordae = 9;
         p->chordae_closed_depth = 6.0;
         break;

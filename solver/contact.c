@@ -50,9 +50,11 @@
  * Face hysteresis.  On the concave side of a faceted sheet a node projects into
  * two neighbouring triangles at once and the nearer one changes across their
  * bisector (the distance has a kink there): a slot keeps the triangle of the last
- * update while the node still projects into its interior and it shares a node with
- * the nearest (on TC2 the second pair of a corner node flipped between two such
- * faces at every update).  The choice then depends on the previous update as well
+ * update while the node still projects into its interior, it shares a node with
+ * the nearest, and it is at most 1 % of the slave's thickness farther than the
+ * nearest (on TC2 the second pair of a corner node flipped between two such
+ * faces at every update; without the 1 % bound a kept triangle hid a 0.045 mm
+ * overlap with its neighbour on TC2 with the papillary tips on the axis).  The choice then depends on the previous update as well
  * as the state; within a converging Newton sequence it is fixed, so residual and
  * tangent stay consistent (the finite-difference tests hold).
  *
@@ -1017,18 +1019,26 @@ static int tris_share_node(const fin_contact *ct, int64_t a, int64_t b)
 }
 
 /* Face hysteresis: the triangle @p previous of the last update instead of the
- * closest @p best when they share a node and slave s still projects into the
- * interior of @p previous within the radius (see the header); -1 keeps @p best. */
+ * closest @p best when they share a node, slave s still projects into the
+ * interior of @p previous within the radius and is at most HYSTERESIS_TOLERANCE h_s
+ * farther from it than from @p best (see the header); -1 keeps @p best. */
+#define HYSTERESIS_TOLERANCE 0.01
 static int64_t keep_previous(const fin_contact *ct, size_t s, int64_t previous, int64_t best, double r2,
                              const double *other_side)
 {
     if (previous < 0 || best < 0 || previous == best || !tris_share_node(ct, previous, best) ||
         excluded(ct, s, ct->tri_face[previous]))
         return best;
-    const int64_t *tv = ct->tri + 3 * previous;
-    closest cl;
+    const int64_t *tv = ct->tri + 3 * previous, *tb = ct->tri + 3 * best;
+    closest cl, cb;
     closest_feature(ct->x + 3 * s, ct->x + 3 * tv[0], ct->x + 3 * tv[1], ct->x + 3 * tv[2], &cl);
     if (cl.feature != FEATURE_FACE || cl.distance2 > r2)
+        return best;
+    /* only a kink's worth farther: near the bisector the two distances agree to second
+     * order; far from it the previous triangle would hide the nearer one's overlap
+     * (TC2 with the tips on the axis: 0.045 mm = 12 % of h, session 6) */
+    closest_feature(ct->x + 3 * s, ct->x + 3 * tb[0], ct->x + 3 * tb[1], ct->x + 3 * tb[2], &cb);
+    if (sqrt(cl.distance2) - sqrt(cb.distance2) > HYSTERESIS_TOLERANCE * ct->h[s])
         return best;
     if (other_side) {
         double a1[3], a2[3];

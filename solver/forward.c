@@ -163,10 +163,12 @@ static int run(const forward_ctrl *c)
     FIN_TRY(fin_setup_check_finite(out));
     FIN_TRY(fin_mesh_write(out, c->options.output_path, FIN_SPACE_LPS));
     if (contact_json)
-        fin_info("contact: area %.4g mm^2, coaptation length %.4g mm, min gap %.4g mm; search %.3f s, "
-                 "assembly %.3f s (%.1f %% of the solve)",
+        fin_info("contact: area %.4g mm^2, coaptation length %.4g mm (free-edge gap median %.3g, max %.3g mm), "
+                 "min gap %.4g mm; search %.3f s, assembly %.3f s (%.1f %% of the solve)",
                  json_real_value(json_object_get(contact_json, "contact_area")),
                  json_real_value(json_object_get(contact_json, "coaptation_length")),
+                 json_real_value(json_object_get(json_object_get(contact_json, "free_edge_gap"), "median")),
+                 json_real_value(json_object_get(json_object_get(contact_json, "free_edge_gap"), "max")),
                  json_real_value(json_object_get(contact_json, "min_gap")),
                  json_real_value(json_object_get(contact_json, "time_search")),
                  json_real_value(json_object_get(contact_json, "time_assembly")),

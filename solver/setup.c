@@ -5,6 +5,8 @@
  */
 #include "setup.h"
 
+#include "stats.h"
+
 #include "loads.h"
 #include "log.h"
 #include "material.h"
@@ -185,6 +187,20 @@ int fin_setup_contact_output(fin_mesh *out, fin_model *model, json_t **json)
     }
     for (size_t i = 0; i < model->n_sections; i++)
         hmax = fmax(hmax, model->sections[i].shell.thickness);
+    /* the gap at the free-edge nodes (how closely the free edges meet; the search
+     * radius where a node has no partner) */
+    fin_stats edge_gap = {0};
+    unsigned char *on_edge = fin_calloc(model->n_nodes ? model->n_nodes : 1, 1);
+    if (!on_edge) {
+        status = fin_error(FIN_ERR_MEMORY, "contact output: out of memory");
+        goto cleanup;
+    }
+    for (size_t i = 0; i < 2 * n_seg; i++)
+        on_edge[seg[i]] = 1;
+    status = fin_stats_compute(gap->reals, model->n_nodes, on_edge, &edge_gap);
+    fin_free(on_edge);
+    if (status)
+        goto cleanup;
     if (json) {
         fin_contact_stats st;
         fin_contact_get_stats(model->contact, &st);
@@ -201,6 +217,8 @@ int fin_setup_contact_output(fin_mesh *out, fin_model *model, json_t **json)
                           "search_radius", st.search_radius, "updates", (json_int_t)st.updates,
                           "assemblies", (json_int_t)st.assemblies, "time_search",
                           st.seconds_search, "time_assembly", st.seconds_assembly);
+        if (*json && n_seg)
+            json_object_set_new(*json, "free_edge_gap", fin_stats_json(&edge_gap));
     }
 cleanup:
     fin_free(x);

@@ -28,6 +28,7 @@ def check(condition, message):
     if not condition:
         failures.append(message)
         print("FAIL " + message)
+    return condition
 
 
 def main():

@@ -8,10 +8,13 @@
  *    1.5 mm of it (closed leaflets meet there; between chordae insertions the
  *    free edge bows away by up to ~1 mm, and each mid-surface sits h/2 =
  *    0.2 mm off the contact plane);
- *  - no node of leaflet 1 (the -y side) lies beyond leaflet 2: wherever a
- *    leaflet-2 node is within 0.5 mm of it in x and z, it has the larger y,
- *    up to 5 % of the thickness (the issue's gap bound), and the kernel's own
- *    minimum gap is at least -5 % of h;
+ *  - no node of leaflet 1 passes through leaflet 2: the leaflet-1 nodes within
+ *    2 h of leaflet 2's mid-surface all lie on one side of it (closest point,
+ *    side from the closest triangle's normal), at least 0.95 h from it (the
+ *    issue's gap bound), and the kernel's own minimum gap is at least -5 % of h;
+ *  - the free edges are closed along their length: the gap of each free-edge
+ *    node to the other leaflet's mid-surface (closest point on its triangles,
+ *    less h) has a median <= 5 % of h and a maximum <= h / 2;
  *  - contact area and the coaptation length along the free edge are reported
  *    and positive;
  *  - the run ends at rest: kinetic energy below 1e-3 of the stored energy
@@ -22,6 +25,7 @@
  *    work at any step (contact does not inject energy) and below 1e-2 of it
  *    at the end (measured: 3e-10 and 6e-5).
  */
+#include "geom.h"
 #include "log.h"
 #include "mesh.h"
 #include "surface_io.h"
@@ -82,22 +86,125 @@ static void test_tc2_closes(void)
     /* open: the free-edge planes 4 mm off the axis (configs/tc2.ini) */
     TEST_CLOSE(open_off, 4.0, 1e-6, 0.0, "open free edges 4 mm off the coaptation line");
     TEST_CHECK(closed_off <= 1.5, "closed free edges within 1.5 mm of the coaptation line: %.3f mm", closed_off);
-    /* no pass-through: leaflet 1 (-y) stays on its side of every nearby leaflet-2 node */
+    /* no pass-through: every leaflet-1 node within 2 h of leaflet 2's mid-surface lies
+     * on the same side of it (the sign of (x - closest) . n of the closest triangle of
+     * leaflet 2, its quads split into two, normals in the mesh's own consistent order),
+     * at least 0.95 h from it (the issue's -5 % of h), closest point by
+     * fin_geom_closest_point_triangle, not the contact kernel.  Nodes whose closest
+     * point is on leaflet 2's rim (a cell edge no other cell shares) have no side and
+     * are skipped.  (Sessions 1-5 compared y of nodes within 0.5 mm in x and z; with
+     * the free edges closed, two edge nodes 0.48 mm apart in x at the centre cross the
+     * midline in a zig-zag 0.49 mm apart, more than h: not a pass-through, but that
+     * premise -- leaflet 1 at smaller y everywhere -- no longer holds.) */
     const double h = 0.39, tol = 0.05 * h;
     double worst = INFINITY;
-    size_t pairs = 0;
-    for (size_t a = 0; a < n; a++) {
-        if (side[a] != 1)
+    size_t pairs = 0, positive = 0, negative = 0;
+    int64_t *rim = fin_calloc(4 * m->n_cells + 1, sizeof *rim); /* per cell edge: 1 on the rim */
+    for (size_t cell = 0; rim && cell < m->n_cells; cell++) {
+        const int64_t *p = fin_mesh_cell_points(m, cell);
+        if (fin_mesh_cell_size(m, cell) != 4)
             continue;
-        for (size_t b = 0; b < n; b++) {
-            if (side[b] != 2 || fabs(x[3 * b] - x[3 * a]) > 0.5 || fabs(x[3 * b + 2] - x[3 * a + 2]) > 0.5)
-                continue;
-            pairs++;
-            worst = fmin(worst, x[3 * b + 1] - x[3 * a + 1]);
+        for (int k = 0; k < 4; k++) {
+            int64_t e0 = p[k], e1 = p[(k + 1) % 4];
+            int shared = 0;
+            for (size_t o = 0; o < m->n_cells && !shared; o++) {
+                if (o == cell || fin_mesh_cell_size(m, o) != 4)
+                    continue;
+                const int64_t *q = fin_mesh_cell_points(m, o);
+                for (int j = 0; j < 4; j++)
+                    if ((q[j] == e1 && q[(j + 1) % 4] == e0) || (q[j] == e0 && q[(j + 1) % 4] == e1))
+                        shared = 1;
+            }
+            rim[4 * cell + (size_t)k] = !shared;
         }
     }
-    TEST_CHECK(pairs > 0, "some leaflet-1 and leaflet-2 nodes face each other");
-    TEST_CHECK(worst >= -tol, "leaflet 1 passes leaflet 2 by %.4f mm (bound %.4f)", -worst, tol);
+    for (size_t a = 0; rim && a < n; a++) {
+        if (side[a] != 1)
+            continue;
+        double best = INFINITY, sign = 0.0;
+        int on_rim = 0;
+        for (size_t cell = 0; cell < m->n_cells; cell++) {
+            int other = leaflet->type == FIN_ARRAY_INT ? leaflet->ints[cell] : (int)leaflet->reals[cell];
+            if (other != 2 || fin_mesh_cell_size(m, cell) != 4)
+                continue;
+            const int64_t *p = fin_mesh_cell_points(m, cell);
+            /* triangles (p0 p1 p2) and (p0 p2 p3); their edges' quad-edge numbers, -1 the diagonal */
+            static const int tri[2][3] = {{0, 1, 2}, {0, 2, 3}};
+            static const int edge_of[2][3] = {{1, -1, 0}, {2, 3, -1}}; /* opposite vertex 0, 1, 2 */
+            for (int t = 0; t < 2; t++) {
+                const double *A = x + 3 * p[tri[t][0]], *B = x + 3 * p[tri[t][1]], *C = x + 3 * p[tri[t][2]];
+                double closest[3], bary[3], normal[3];
+                double d2 = fin_geom_closest_point_triangle(x + 3 * a, A, B, C, closest, bary);
+                if (d2 >= best)
+                    continue;
+                best = d2;
+                fin_geom_triangle_normal(A, B, C, normal);
+                double v[3] = {x[3 * a] - closest[0], x[3 * a + 1] - closest[1], x[3 * a + 2] - closest[2]};
+                sign = fin_geom_dot(v, normal);
+                on_rim = 0;
+                for (int k = 0; k < 3; k++)
+                    if (bary[k] < 1e-9 && edge_of[t][k] >= 0 && rim[4 * cell + (size_t)edge_of[t][k]])
+                        on_rim = 1;
+            }
+        }
+        double d = sqrt(best);
+        if (on_rim || d > 2 * h)
+            continue;
+        pairs++;
+        positive += sign > 0;
+        negative += sign < 0;
+        worst = fmin(worst, d);
+    }
+    fin_free(rim);
+    TEST_CHECK(pairs > 0, "some leaflet-1 nodes lie within 2 h of leaflet 2");
+    TEST_CHECK(positive == 0 || negative == 0, "leaflet 1 on both sides of leaflet 2: %zu and %zu nodes", positive,
+               negative);
+    TEST_CHECK(worst >= h - tol, "a leaflet-1 node %.4f mm from leaflet 2's mid-surface (bound 0.95 h = %.4f)",
+               worst, h - tol);
+    /* the free edges are closed along their length: each free-edge node's distance to
+     * the other leaflet's mid-surface (its quads split into two triangles, closest point
+     * by fin_geom_closest_point_triangle, not the contact kernel) less the thickness
+     * (two half thicknesses, the offset faces that touch) is its gap; the median must
+     * be at most 5 % of h (half the edge touching, up to the penalty's own overlap) and
+     * the largest at most h / 2 (between chordae insertions the edge still bows away:
+     * measured 0.14 mm = 0.36 h with the papillary tips on the axis; with the tips 6 mm
+     * off it, sessions 1-5, the median was 0.73 mm and the test would fail) */
+    double *edge_gap = fin_malloc(n * sizeof *edge_gap);
+    size_t n_edge = 0;
+    for (size_t a = 0; edge_gap && a < n; a++) {
+        int on_edge = edge->type == FIN_ARRAY_INT ? edge->ints[a] != 0 : edge->reals[a] != 0.0;
+        if (!on_edge)
+            continue;
+        double best = INFINITY;
+        for (size_t cell = 0; cell < m->n_cells; cell++) {
+            int other = leaflet->type == FIN_ARRAY_INT ? leaflet->ints[cell] : (int)leaflet->reals[cell];
+            if (other == side[a] || fin_mesh_cell_size(m, cell) != 4)
+                continue;
+            const int64_t *p = fin_mesh_cell_points(m, cell);
+            double d1 = fin_geom_closest_point_triangle(x + 3 * a, x + 3 * p[0], x + 3 * p[1], x + 3 * p[2], NULL,
+                                                        NULL);
+            double d2 = fin_geom_closest_point_triangle(x + 3 * a, x + 3 * p[0], x + 3 * p[2], x + 3 * p[3], NULL,
+                                                        NULL);
+            best = fmin(best, fmin(d1, d2));
+        }
+        edge_gap[n_edge++] = sqrt(best) - h;
+    }
+    TEST_CHECK(n_edge > 10, "%zu free-edge nodes", n_edge);
+    double gap_max = -INFINITY;
+    for (size_t i = 0; i < n_edge; i++)
+        gap_max = fmax(gap_max, edge_gap[i]);
+    for (size_t i = 1; i < n_edge; i++) /* insertion sort for the median */
+        for (size_t j = i; j > 0 && edge_gap[j - 1] > edge_gap[j]; j--) {
+            double t = edge_gap[j];
+            edge_gap[j] = edge_gap[j - 1];
+            edge_gap[j - 1] = t;
+        }
+    double gap_median = n_edge ? 0.5 * (edge_gap[(n_edge - 1) / 2] + edge_gap[n_edge / 2]) : (double)INFINITY;
+    TEST_CHECK(gap_median <= 0.05 * h, "free edges: median gap to the other leaflet %.4f mm (bound 0.05 h = %.4f)",
+               gap_median, 0.05 * h);
+    TEST_CHECK(gap_max <= 0.5 * h, "free edges: largest gap to the other leaflet %.4f mm (bound h/2 = %.4f)",
+               gap_max, 0.5 * h);
+    fin_free(edge_gap);
     json_t *fw = json_object_get(m->metadata, "forward");
     json_t *ct = json_object_get(fw, "contact");
     double min_gap_h = json_real_value(json_object_get(ct, "min_gap_over_thickness"));
@@ -127,9 +234,10 @@ static void test_tc2_closes(void)
     TEST_CHECK(fabs(lost) <= 1e-2, "the balance closes: integrator term %.2g of the work (bound 1e-2)", lost);
     if (getenv("FINESSE_TEST_VERBOSE"))
         fprintf(stderr,
-                "tc2 closed: free edges within %.3f mm of the line (open %.3f), smallest y2 - y1 %.4f mm over %zu "
-                "facing node pairs, min gap %.4f h, contact area %.2f mm^2, coaptation %.2f mm, kinetic/stored %.2g\n",
-                closed_off, open_off, worst, pairs, min_gap_h, area, coapt, ke / se);
+                "tc2 closed: free edges within %.3f mm of the line (open %.3f), nearest leaflet-1 node %.4f mm from "
+                "leaflet 2 (%zu nodes within 2 h), free-edge gap median %.4f max %.4f mm, min gap %.4f h, contact area %.2f mm^2, "
+                "coaptation %.2f mm, kinetic/stored %.2g\n",
+                closed_off, open_off, worst, pairs, gap_median, gap_max, min_gap_h, area, coapt, ke / se);
     fin_free(x);
     fin_free(side);
     fin_mesh_destroy(&m);
