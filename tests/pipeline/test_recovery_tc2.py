@@ -9,7 +9,8 @@ SKIP otherwise.  Bounds: issue 7's for TC3 with a CEF, applied to TC2 (BLDM medi
 <= 0.1 mm, median |dE1| <= 0.01), and in the enforced belly >= 95 % of the nodes
 within +-0.03 of the true E1 (over the whole valve the coaptation band, omitted from
 the enforcement, is ~46 % outside it: reported, not bounded).  Measured when written
-(12 Dec 2026): BLDM median 0.0185 mm, |dE1| median 0.0037, belly 100 % within 0.03.
+(12 Dec 2026): BLDM median 0.0185 mm, |dE1| median 0.0037, belly 100 % within 0.03;
+session 6 (papillary tips on the axis): 0.0211 mm, 0.0040, belly 100 %.
 Prints the harness's RESULT line (tests/run).
 """
 import json

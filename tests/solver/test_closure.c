@@ -205,6 +205,15 @@ static void test_tc2_closes(void)
     TEST_CHECK(gap_max <= 0.5 * h, "free edges: largest gap to the other leaflet %.4f mm (bound h/2 = %.4f)",
                gap_max, 0.5 * h);
     fin_free(edge_gap);
+    /* the contact output's own free-edge gap statistics (the kernel's closest feature
+     * per node) agree with these within the face hysteresis' 1 % of h */
+    json_t *kernel_gap = json_object_get(json_object_get(json_object_get(m->metadata, "forward"), "contact"),
+                                         "free_edge_gap");
+    TEST_CHECK(json_is_object(kernel_gap), "forward.contact.free_edge_gap in the metadata");
+    double kernel_median = json_real_value(json_object_get(kernel_gap, "median"));
+    TEST_CHECK(fabs(kernel_median - gap_median) <= 0.01 * h,
+               "free-edge gap median: kernel %.4f mm, independent %.4f mm (bound 0.01 h)", kernel_median,
+               gap_median);
     json_t *fw = json_object_get(m->metadata, "forward");
     json_t *ct = json_object_get(fw, "contact");
     double min_gap_h = json_real_value(json_object_get(ct, "min_gap_over_thickness"));
