@@ -304,12 +304,36 @@ int fin_mesh_orient(fin_mesh *mesh, const double atrium[3])
     for (size_t c = 0; c < nc; c++)
         if (flip[c] < 0)
             reverse_cell(mesh, c);
-    /* Global direction: area-weighted majority along atrium. */
+    /* Global direction: an area-weighted vote of the cells' normals toward a point P on
+     * the atrial side, P = centroid + 2 L atrium (L the RMS distance of the points from
+     * their centroid): a flat or bowl-shaped leaflet's atrial normal points up to it, an
+     * open curtain's (hanging along the axis) inward and up.  (The sum of n . atrium
+     * alone is the vector area, fixed by the boundary curves: for an open imported valve
+     * it nearly vanished -- +1.7 mm^2 of ~3000 on the Texas diseased valve, which was
+     * oriented with its atrial face outward, so that the ventricular pressure opened it.) */
+    double centre[3] = {0, 0, 0}, spread = 0;
+    for (size_t p = 0; p < mesh->n_points; p++)
+        for (int k = 0; k < 3; k++)
+            centre[k] += mesh->points[3 * p + k] / (double)mesh->n_points;
+    for (size_t p = 0; p < mesh->n_points; p++)
+        spread += dist3(mesh->points + 3 * p, centre) * dist3(mesh->points + 3 * p, centre);
+    spread = mesh->n_points ? sqrt(spread / (double)mesh->n_points) : 0.0;
+    double target[3];
+    for (int k = 0; k < 3; k++)
+        target[k] = centre[k] + 2.0 * spread * atrium[k];
     double sum = 0;
     for (size_t c = 0; c < nc; c++) {
-        double n[3];
-        fin_cell_normal(mesh, c, n);
-        sum += dot3(n, atrium);
+        double n[3], cc[3] = {0, 0, 0}, d[3];
+        fin_cell_normal(mesh, c, n); /* the vector area */
+        const int64_t *ids = mesh->connectivity + mesh->offsets[c];
+        size_t m = fin_mesh_cell_size(mesh, c);
+        for (size_t i = 0; i < m; i++)
+            for (int k = 0; k < 3; k++)
+                cc[k] += mesh->points[3 * ids[i] + k] / (double)m;
+        for (int k = 0; k < 3; k++)
+            d[k] = target[k] - cc[k];
+        double area = sqrt(dot3(n, n)), s = dot3(n, d);
+        sum += s > 0 ? area : s < 0 ? -area : 0.0;
     }
     if (sum < 0)
         for (size_t c = 0; c < nc; c++)

@@ -104,9 +104,11 @@ int fin_loft_leaflets(const fin_curve *const *annulus, const fin_curve *const *f
 int fin_loft_disc(const fin_curve *boundary, const fin_loft_settings *settings, fin_mesh **out);
 
 /**
- * Orient every cell so that its normal points along @p atrium (area-weighted
- * majority, after checking that neighbouring cells agree): reverses all cells
- * when needed.  Error if neighbouring cells are inconsistently oriented.
+ * Orient every cell so that its normal points to the atrial side: after
+ * making neighbouring cells agree, all cells are reversed when the
+ * area-weighted vote of sign(n . (P - c)) is negative, c each cell's centroid,
+ * P = the points' centroid + 2 L @p atrium (L their RMS distance from it).
+ * Error if the surface is not orientable.
  */
 int fin_mesh_orient(fin_mesh *mesh, const double atrium[3]);
 

@@ -541,7 +541,54 @@ static void test_smoothing(void)
     fin_synth_destroy(&sc);
 }
 
+/* An open valve hanging as a skirt that widens downward (annulus radius 10 at z = 0,
+ * free edge radius 11 at z = -10; atrium +z): its atrial face is the inner one, the one
+ * the inflow touches.  Its vector area, fixed by the two circles, is pi (10^2 - 11^2)
+ * along +z for inward normals, i.e. it points *down*: a vote on n . atrium (the rule
+ * before session 6) turns the inner normals outward, as it did on the Texas diseased
+ * valve.  Both windings must come out with every normal inward. */
+static void test_orient_open_skirt(void)
+{
+    const int nt = 24, nz = 5;
+    for (int winding = 0; winding < 2; winding++) {
+        fin_mesh *m = NULL;
+        TEST_OK(fin_mesh_create(&m));
+        double xyz[3 * 24 * 6];
+        for (int j = 0; j <= nz; j++)
+            for (int i = 0; i < nt; i++) {
+                double r = 10.0 + 1.0 * j / nz, z = -10.0 * j / nz, a = 2 * M_PI * i / nt;
+                double *p = xyz + 3 * (j * nt + i);
+                p[0] = r * cos(a);
+                p[1] = r * sin(a);
+                p[2] = z;
+            }
+        TEST_OK(fin_mesh_set_points(m, (size_t)(nt * (nz + 1)), xyz));
+        for (int j = 0; j < nz; j++)
+            for (int i = 0; i < nt; i++) {
+                int64_t a = j * nt + i, b = j * nt + (i + 1) % nt, cc = b + nt, d = a + nt;
+                int64_t q[4] = {a, b, cc, d}, r[4] = {a, d, cc, b};
+                TEST_OK(fin_mesh_add_cell(m, FIN_CELL_QUAD, 4, winding ? r : q));
+            }
+        const double atrium[3] = {0, 0, 1};
+        TEST_OK(fin_mesh_orient(m, atrium));
+        int inward = 0;
+        for (size_t cell = 0; cell < m->n_cells; cell++) {
+            double n[3], centre[3] = {0, 0, 0};
+            fin_cell_normal(m, cell, n);
+            const int64_t *ids = fin_mesh_cell_points(m, cell);
+            for (int k = 0; k < 4; k++)
+                for (int d = 0; d < 3; d++)
+                    centre[d] += 0.25 * m->points[3 * ids[k] + d];
+            inward += n[0] * centre[0] + n[1] * centre[1] < 0;
+        }
+        TEST_CHECK(inward == (int)m->n_cells, "winding %d: %d of %zu normals point to the axis", winding, inward,
+                   m->n_cells);
+        fin_mesh_destroy(&m);
+    }
+}
+
 TEST_MAIN(TEST(test_curve_circle), TEST(test_curve_bad_inputs), TEST(test_loft_frustum_convergence),
           TEST(test_annulus_similarity), TEST(test_quality_three_cases), TEST(test_tags),
           TEST(test_import_matches_loft), TEST(test_loft_bad_inputs),
-          TEST(test_allocation_torture), TEST(test_quality_figures), TEST(test_smoothing))
+          TEST(test_allocation_torture), TEST(test_quality_figures), TEST(test_smoothing),
+          TEST(test_orient_open_skirt))
