@@ -235,7 +235,7 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
     FIN_TRY(fin_mesh_add_cell_array(mesh, "E2_gauss", FIN_ARRAY_REAL, 4, &cG2));
     FIN_TRY(fin_mesh_add_cell_array(mesh, "folded", FIN_ARRAY_INT, 1, &cFold));
     memset(cFold->ints, 0, nc * sizeof *cFold->ints);
-    size_t folded = 0, first_folded = 0;
+    size_t folded = 0, folded_gauss = 0, first_folded = 0;
     FIN_TRY(fin_mesh_add_point_array(mesh, "E1", FIN_ARRAY_REAL, 1, &pE1));
     FIN_TRY(fin_mesh_add_point_array(mesh, "E2", FIN_ARRAY_REAL, 1, &pE2));
     FIN_TRY(fin_mesh_add_point_array(mesh, "area_ratio", FIN_ARRAY_REAL, 1, &pAR));
@@ -268,13 +268,16 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
                     goto cleanup;
                 }
             }
-        if (n == 4 && (quad_folded(X) || quad_folded_at_gauss_points(x))) {
-            status = fin_error(FIN_ERR_INPUT, "strain: cell %zu: %s quad is folded or a bow-tie", c,
-                               quad_folded(X) ? "reference" : "current");
+        if (n == 4 && quad_folded(X)) {
+            status = fin_error(FIN_ERR_INPUT, "strain: cell %zu: reference quad is folded or a bow-tie", c);
             goto cleanup;
         }
-        if (n == 4 && quad_folded(x)) { /* only at a corner: the strain is defined, flag it */
-            cFold->ints[c] = 1;
+        /* a current quad folded at a corner (1) or at a Gauss point (2): its metric, and so
+         * its strain, is defined wherever it has not collapsed (checked below); flag it */
+        if (n == 4 && quad_folded(x)) {
+            int at_gauss = quad_folded_at_gauss_points(x);
+            cFold->ints[c] = at_gauss ? 2 : 1;
+            folded_gauss += (size_t)at_gauss;
             if (folded++ == 0)
                 first_folded = c;
         }
@@ -381,9 +384,10 @@ int fin_strain_mesh(fin_mesh *mesh, const double *current)
         }
     }
     if (folded)
-        fin_warning("strain: %zu current quad%s folded at a corner though not at the Gauss points (first: cell "
-                    "%zu); their strains are written and flagged in cell array \"folded\"",
-                    folded, folded == 1 ? " is" : "s are", first_folded);
+        fin_warning("strain: %zu current quad%s folded (%zu of them at a Gauss point, the rest at a corner "
+                    "only; first: cell %zu); their strains are written and flagged in cell array \"folded\" "
+                    "(1 corner, 2 Gauss point)",
+                    folded, folded == 1 ? " is" : "s are", folded_gauss, first_folded);
 cleanup:
     fin_free(tensor3);
     fin_free(node_sum);

@@ -43,11 +43,12 @@ int fin_strain_at(int n, const double *reference, const double *current, double 
  * (-g,-g), (g,-g), (g,g), (-g,g), g = 1/sqrt(3).  Nodes in no cell get 0.
  * Degenerate: a reference cell with |G1 x G2| <= 1e-12 |G1| |G2| or a current
  * one collapsed the same way (FIN_ERR_NUMERIC); inverted: a reference quad
- * whose corner normal turns against its centre normal (bow-tie or fold), or a
- * current quad whose normal at a Gauss point does.  A current quad folded at a
- * corner only (the shell's 2x2 points valid, its strains defined) is written,
- * flagged 1 in cell array "folded" (int), and counted in one warning.  A cell
- * turned over as a whole (a rigid half turn) is fine.
+ * whose corner normal turns against its centre normal (bow-tie or fold).  A
+ * current quad folded at a corner only (1) or with the normal at a Gauss point
+ * turned against the centre's (2: a bow-tie, or a pleat the shell's directors
+ * followed) is written -- its metric and strain are defined -- flagged in cell
+ * array "folded" (int), and counted in one warning.  A cell turned over as a
+ * whole (a rigid half turn) is fine.
  */
 int fin_strain_mesh(fin_mesh *mesh, const double *current);
 

@@ -320,12 +320,30 @@ static void test_strain_bad_cells(void)
     int s3 = fin_strain_mesh(m, x);
     char m3[256];
     snprintf(m3, sizeof m3, "%s", fin_last_error());
+    const fin_array *folded = fin_mesh_cell_array(m, "folded");
+    int flagged_gauss = 0;
+    for (size_t c = 0; folded && c < m->n_cells; c++)
+        flagged_gauss += folded->ints[c] == 2;
+    /* the same bow-tie in the reference: refused */
+    for (int k = 0; k < 3; k++) {
+        double t = m->points[3 * 10 + k];
+        m->points[3 * 10 + k] = m->points[3 * 9 + k];
+        m->points[3 * 9 + k] = t;
+    }
+    memcpy(x, m->points, 3 * m->n_points * sizeof *x);
+    int s4 = fin_strain_mesh(m, x);
+    char m4[256];
+    snprintf(m4, sizeof m4, "%s", fin_last_error());
     fin_log_capture(0);
     free(x);
     fin_mesh_destroy(&m);
     TEST_CHECK(s1 != FIN_OK && strstr(m1, "point 5"), "NaN named: %s", m1);
     TEST_CHECK(s2 != FIN_OK && strstr(m2, "cell"), "collapsed cell named: %s", m2);
-    TEST_CHECK(s3 != FIN_OK && strstr(m3, "bow-tie"), "bow-tie named: %s", m3);
+    /* a current bow-tie is written and flagged 2 (folded at a Gauss point) */
+    TEST_CHECK(s3 == FIN_OK, "current bow-tie written (flagged): %s", m3);
+    TEST_CHECK(flagged_gauss >= 1, "the current bow-tie flagged 2 in cell array folded (%d cells)", flagged_gauss);
+    TEST_CHECK(s4 != FIN_OK && strstr(m4, "reference") && strstr(m4, "bow-tie"), "reference bow-tie refused: %s",
+               m4);
 }
 
 static void test_strain_allocation_torture(void)
@@ -358,8 +376,8 @@ static void test_strain_allocation_torture(void)
 /* A dart: the unit square with corner (1, 1) moved to (s, s).  det J of this planar
  * bilinear map is s + (s - 1)(xi + eta)/2 (corners 1, s, 2s - 1, s): for s = 0.45 the
  * corner (1, 1) is folded (-0.1) but every Gauss point has det J >= 0.45 - 0.55 g =
- * 0.13 > 0 (g = 1/sqrt 3), so the cell is written and flagged; for s = 0.2 the Gauss
- * point (g, g) has 0.2 - 0.8 g = -0.26: refused.  At the centre F = [g1 g2][G1 G2]^-1
+ * 0.13 > 0 (g = 1/sqrt 3), so the cell is flagged 1; for s = 0.2 the Gauss point
+ * (g, g) has 0.2 - 0.8 g = -0.26: flagged 2 (both written: the metric is defined).  At the centre F = [g1 g2][G1 G2]^-1
  * = [[1 + s, s - 1], [s - 1, 1 + s]] / 2, symmetric with eigenvalues 1 and s, so
  * E1 = 0 and E2 = (s^2 - 1)/2 exactly (to rounding, 1e-14). */
 static int dart_strain(double s, fin_mesh **out)
@@ -398,8 +416,8 @@ static void test_strain_corner_fold_flagged(void)
     fin_mesh_destroy(&m);
     fin_clear_error();
     status = dart_strain(0.2, &m);
-    TEST_CHECK(status != FIN_OK && strstr(fin_last_error(), "cell 0") && strstr(fin_last_error(), "folded"),
-               "dart s = 0.2 (a Gauss point folded): refused naming the cell: %s", fin_last_error());
+    TEST_CHECK(status == FIN_OK && fin_mesh_cell_array(m, "folded")->ints[0] == 2,
+               "dart s = 0.2 (a Gauss point folded): written, flagged 2: %s", fin_last_error());
     fin_mesh_destroy(&m);
     fin_clear_error();
     status = dart_strain(0.7, &m); /* convex: not flagged */
