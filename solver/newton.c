@@ -44,9 +44,9 @@
  * (q_n + dt v_n, then q_n; static: no extrapolation) before it is cut
  * (result->predictor_fallbacks).  With refuse_folded, a converged state with a
  * folded quad (fin_model_first_folded: its Gauss points can all be valid while a
- * corner's Jacobian has turned) is not accepted: the step is cut.  A step that fails (an evaluation or
- * factorization fails, NaN, more than max_iterations) is restarted from its
- * start with dt * cut; a step that took <= target_iterations lets the next
+ * corner's Jacobian has turned) is not accepted: the step is cut.  A step that
+ * fails (an evaluation or factorization fails, NaN, more than max_iterations)
+ * is restarted from its start with dt * cut; a step that took <= target_iterations lets the next
  * grow by `grow` up to max_step.  Below min_step the solve stops with
  * FIN_ERR_CONVERGENCE and a message naming step, time, iteration, reason
  * and the worst element (smallest det F, or the one that failed).

@@ -5,11 +5,10 @@
  */
 #include "setup.h"
 
-#include "stats.h"
-
 #include "loads.h"
 #include "log.h"
 #include "material.h"
+#include "stats.h"
 #include "strain.h"
 #include "surface_io.h"
 
