@@ -209,6 +209,8 @@ const fin_config_key fin_config_schema[] = {
     INT("enforce", "max_augmentations", "20", "[0,inf)", "Most augmented-Lagrangian passes."),
     WORDS("enforce", "omit_regions", "commissure", "commissure|coaptation|belly|annulus", "Regions (comma-separated tags) that get no enforcement traction; empty: none. annulus: the band of annulus_rows rows of faces along the annulus (point tag annulus), where the prescribed annulus and the target's edge can disagree."),
     INT("enforce", "annulus_rows", "1", "[1,inf)", "Rows of faces in the annulus band of omit_regions (1: the faces with a node on the annulus)."),
+    CHOICE("enforce", "contact", "forward", "forward|yes|no", "Leaflet contact during the enforcement: forward: as [contact] enabled (the forward run's); no: off for this stage only (the target's sheets keep the leaflets apart where the coaptation band is enforced)."),
+    REAL("enforce", "rayleigh_alpha", RATE, "0 1/s", NONNEGATIVE, "Mass-proportional damping of the dynamic enforcement; 0: the forward's [solver] rayleigh_alpha (the Texas runs needed 10x the forward's: its pseudo-foundation rho h alpha / dt must not be small against the penalty)."),
 
     /* --- [metrics]: BLDM and strain statistics (paper Section 2.3.4, Appendix A). */
     REAL("metrics", "within_tolerance", NONE, "0.03", POSITIVE, "Strain error counted as within tolerance (paper: +-0.03)."),

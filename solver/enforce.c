@@ -139,6 +139,17 @@ static int run(const enforce_ctrl *c)
     memset(&result, 0, sizeof result);
 
     FIN_TRY(fin_config_load(c->options.config_path, c->options.n_sets, c->options.sets, &cfg));
+    /* this stage's own contact switch and damping, where the case sets them */
+    const char *enforce_contact = fin_config_string(cfg, "enforce", "contact");
+    if (strcmp(enforce_contact, "forward") != 0)
+        FIN_TRY(fin_config_set(cfg, strcmp(enforce_contact, "yes") == 0 ? "contact.enabled=yes"
+                                                                         : "contact.enabled=no"));
+    double enforce_alpha = fin_config_real(cfg, "enforce", "rayleigh_alpha");
+    if (enforce_alpha > 0.0) {
+        char assignment[96];
+        snprintf(assignment, sizeof assignment, "solver.rayleigh_alpha=%.17g 1/s", enforce_alpha);
+        FIN_TRY(fin_config_set(cfg, assignment));
+    }
     FIN_TRY(fin_mesh_read(c->forward_path, &forward));
     FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->options.annulus_path,
                               c->options.free_edge_path, &model, &setup));

@@ -436,6 +436,40 @@ static void test_enforce_annulus_band(void)
     }
 }
 
+/* (c3) the stage's own contact switch and damping: with [contact] enabled = yes the
+ * enforcement runs with contact, with [enforce] contact = no without, and [enforce]
+ * rayleigh_alpha replaces [solver] rayleigh_alpha: the settings the stage built its
+ * model from (metadata enforce.settings, the same object fin_setup_model read). */
+static void test_enforce_own_contact_and_damping(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], ini[512], out[512], log[8192];
+    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
+    snprintf(target, sizeof target, "%s/plane-own.stl", dir);
+    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 7, 0));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    const char *sets[2] = {"--set contact.enabled=yes --set enforce.max_augmentations=1",
+                           "--set contact.enabled=yes --set enforce.contact=no --set 'enforce.rayleigh_alpha=5e4 1/s' "
+                           "--set enforce.max_augmentations=1"};
+    for (int k = 0; k < 2; k++) {
+        snprintf(out, sizeof out, "%s/own%d.vtkhdf", dir, k);
+        int rc = run_enforce(log, sizeof log, forward, target, ini, out, sets[k]);
+        TEST_CHECK(rc == 0, "run %d: exit %d: %s", k, rc, log);
+        fin_mesh *m = NULL;
+        TEST_OK(read_result(out, &m));
+        json_t *settings = json_object_get(json_object_get(m->metadata, "enforce"), "settings");
+        json_t *enabled = json_object_get(json_object_get(settings, "contact"), "enabled");
+        TEST_CHECK(json_is_boolean(enabled) && json_is_true(enabled) == (k == 0),
+                   "run %d: the stage ran with contact.enabled %s", k, json_is_true(enabled) ? "yes" : "no");
+        json_t *solver = json_object_get(settings, "solver");
+        double alpha = json_real_value(json_object_get(solver, "rayleigh_alpha"));
+        TEST_CHECK(json_is_object(solver), "run %d: enforce.settings.solver in the metadata", k);
+        TEST_CHECK(alpha == (k == 0 ? 0.0 : 5e4), "run %d: solver.rayleigh_alpha %g", k, alpha);
+        fin_mesh_destroy(&m);
+    }
+}
+
 /* (d) a target covering part of the plate: the rest gets no traction, the run
  * converges, and the points without a hit are counted. */
 static void test_enforce_partial_target(void)
@@ -530,6 +564,7 @@ static void test_enforce_bad_settings(void)
 }
 
 TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_output),
-          TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band), TEST(test_enforce_partial_target),
+          TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band), TEST(test_enforce_own_contact_and_damping),
+          TEST(test_enforce_partial_target),
           TEST(test_enforce_far_target),
           TEST(test_enforce_bad_settings))
