@@ -239,12 +239,9 @@ int fin_arc_length_solve(fin_model *m, const fin_newton_settings *s, fin_newton_
                 int residual_ok = rnorm <= fmax(s->residual_tolerance * fmax(R_first, 1e-3 * R_ref),
                                                 1e-10 * info.force_scale);
                 if (iteration > 1 && residual_ok && last_delta <= s->displacement_tolerance * dq_norm) {
-                    int64_t folded = s->refuse_folded ? fin_model_first_folded(m, w.q) : -1;
+                    int64_t folded = s->refuse_folded ? fin_model_folded_reason(m, w.q, reason, sizeof reason) : -1;
                     if (folded >= 0) {
                         worst = folded;
-                        snprintf(reason, sizeof reason,
-                                 "element %lld is folded at the converged state (a corner's Jacobian "
-                                 "opposes the centre's)", (long long)folded);
                         goto failed;
                     }
                     converged = 1;

@@ -26,6 +26,7 @@
 #include "pressure.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <omp.h>
 #include <string.h>
 
@@ -604,6 +605,15 @@ int64_t fin_model_first_folded(const fin_model *model, const double *state)
             return (int64_t)e;
     }
     return -1;
+}
+
+int64_t fin_model_folded_reason(const fin_model *model, const double *state, char *reason, size_t size)
+{
+    int64_t folded = fin_model_first_folded(model, state);
+    if (folded >= 0)
+        snprintf(reason, size, "element %lld is folded at the converged state (a corner's Jacobian opposes "
+                               "the centre's)", (long long)folded);
+    return folded;
 }
 
 int fin_model_predict_directors(const fin_model *model, double *state)

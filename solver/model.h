@@ -216,6 +216,9 @@ void fin_model_accept(fin_model *model);
  */
 int64_t fin_model_first_folded(const fin_model *model, const double *state);
 
+/** fin_model_first_folded, with the cut's reason written to @p reason when one is found. */
+int64_t fin_model_folded_reason(const fin_model *model, const double *state, char *reason, size_t size);
+
 /** 1 if the tangent may be unsymmetric (follower pressure or an unsymmetric hook present). */
 int fin_model_unsymmetric(const fin_model *model);
 

@@ -624,12 +624,9 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                             }
                         }
                     }
-                    int64_t folded = s->refuse_folded ? fin_model_first_folded(m, q) : -1;
+                    int64_t folded = s->refuse_folded ? fin_model_folded_reason(m, q, reason, sizeof reason) : -1;
                     if (folded >= 0) {
                         worst = folded;
-                        snprintf(reason, sizeof reason,
-                                 "element %lld is folded at the converged state (a corner's Jacobian "
-                                 "opposes the centre's)", (long long)folded);
                         break;
                     }
                     converged = 1;

@@ -148,6 +148,20 @@ static int write_target(const char *path, double x0, double x1, double z, int n,
 }
 
 /* Run finesse-enforce; returns its exit status, the log in @p log. */
+/* The inputs most tests share, in @p dir: the plate as a forward result (with the
+ * commissure column when @p commissure), a flat target over [-2, 12]^2 at height d
+ * (STL, 7 x 7 quads) and the plate case file.  Paths of 512 chars. */
+static int plate_inputs(const char *dir, int commissure, char *forward, char *target, char *ini)
+{
+    int status = write_forward(dir, commissure, 1, forward, 512);
+    snprintf(target, 512, "%s/plane.stl", dir);
+    if (!status)
+        status = write_target(target, -2.0, 12.0, TARGET_D, 7, 0);
+    snprintf(ini, 512, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    return status;
+}
+
 static int run_enforce(char *log, size_t size, const char *forward, const char *target, const char *ini,
                        const char *out, const char *sets)
 {
@@ -361,11 +375,7 @@ static void test_enforce_omitted_region(void)
 {
     const char *dir = test_tmp_dir();
     char forward[512], target[512], ini[512], out[512], log[8192];
-    TEST_OK(write_forward(dir, 1, 1, forward, sizeof forward));
-    snprintf(target, sizeof target, "%s/plane.stl", dir);
-    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 7, 0));
-    snprintf(ini, sizeof ini, "%s/case.ini", dir);
-    write_text(ini, plate_case);
+    TEST_OK(plate_inputs(dir, 1, forward, target, ini));
     snprintf(out, sizeof out, "%s/omitted.vtkhdf", dir);
     int rc = run_enforce(log, sizeof log, forward, target, ini, out,
                          "--set enforce.omit_regions=commissure --set enforce.max_augmentations=2");
@@ -404,11 +414,7 @@ static void test_enforce_annulus_band(void)
 {
     const char *dir = test_tmp_dir();
     char forward[512], target[512], ini[512], out[512], log[8192], sets[256];
-    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
-    snprintf(target, sizeof target, "%s/plane-band.stl", dir);
-    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 7, 0));
-    snprintf(ini, sizeof ini, "%s/case.ini", dir);
-    write_text(ini, plate_case);
+    TEST_OK(plate_inputs(dir, 0, forward, target, ini));
     for (int rows = 1; rows <= 2; rows++) {
         snprintf(out, sizeof out, "%s/band%d.vtkhdf", dir, rows);
         snprintf(sets, sizeof sets,
@@ -444,11 +450,7 @@ static void test_enforce_own_contact_and_damping(void)
 {
     const char *dir = test_tmp_dir();
     char forward[512], target[512], ini[512], out[512], log[8192];
-    TEST_OK(write_forward(dir, 0, 1, forward, sizeof forward));
-    snprintf(target, sizeof target, "%s/plane-own.stl", dir);
-    TEST_OK(write_target(target, -2.0, 12.0, TARGET_D, 7, 0));
-    snprintf(ini, sizeof ini, "%s/case.ini", dir);
-    write_text(ini, plate_case);
+    TEST_OK(plate_inputs(dir, 0, forward, target, ini));
     const char *sets[2] = {"--set contact.enabled=yes --set enforce.max_augmentations=1",
                            "--set contact.enabled=yes --set enforce.contact=no --set 'enforce.rayleigh_alpha=5e4 1/s' "
                            "--set enforce.max_augmentations=1"};
@@ -564,7 +566,8 @@ static void test_enforce_bad_settings(void)
 }
 
 TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_output),
-          TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band), TEST(test_enforce_own_contact_and_damping),
+          TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band),
+          TEST(test_enforce_own_contact_and_damping),
           TEST(test_enforce_partial_target),
           TEST(test_enforce_far_target),
           TEST(test_enforce_bad_settings))
