@@ -40,9 +40,11 @@
  * or when ||R_0|| is exactly zero.  When the predicted state itself fails (an
  * element inverted by extrapolating the last step's motion: the dynamic
  * predictor q_n + dt v_n + dt^2/2 a_n after a contact impact, or the static
- * extrapolation), the same step is tried from the lower-order predictors
- * (q_n + dt v_n, then q_n; static: no extrapolation) before it is cut
- * (result->predictor_fallbacks).  With refuse_folded, a converged state with a
+ * extrapolation), or its residual is WILD_PREDICTOR times the reference (the
+ * largest first residual of the accepted steps; before the first step of a
+ * dynamic run, the start state's out-of-balance force), the same step is tried
+ * from the lower-order predictors (q_n + dt v_n, then q_n; static: no
+ * extrapolation) before it is cut (result->predictor_fallbacks).  With refuse_folded, a converged state with a
  * folded quad (fin_model_first_folded: its Gauss points can all be valid while a
  * corner's Jacobian has turned) is not accepted: the step is cut.  A step that
  * fails (an evaluation or factorization fails, NaN, more than max_iterations)
@@ -102,6 +104,9 @@
 #define STALL_DROP 0.01
 /** ... in this many iterations in a row cuts the step. */
 #define STALL_ITERATIONS 4
+/** A predicted state whose residual is this many times the reference is
+ *  refused for the lower-order predictor (as the line search's 1e4 for a trial). */
+#define WILD_PREDICTOR 1e4
 
 void fin_newton_settings_default(fin_newton_settings *s)
 {
@@ -235,6 +240,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
     size_t cap_steps = 0, cap_iterations = 0;
     int unsym = fin_model_unsymmetric(m);
     double R_ref = 0.0, e_ref = 0.0, R_step = 0.0;
+    double R_initial = 0.0; /* dynamic: the static residual of the start state (out of balance) */
     int extrapolate = s->extrapolate;
     if (extrapolate < 0) { /* auto: when some constrained dof moves */
         extrapolate = 0;
@@ -288,6 +294,7 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
             goto cleanup;
         }
         FIN_TRY(fin_integrator_create(m, dyn, Rs, stored_energy, &integrator));
+        R_initial = norm2(ne, Rs);
         memcpy(Fs, m->external_force, ne * sizeof *Fs);
     }
     const double t_tolerance = 1e-12 * t_end;
@@ -349,6 +356,20 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                     R_step = R0;
                     if (!isfinite(R0)) {
                         snprintf(reason, sizeof reason, "residual is not finite");
+                        break;
+                    }
+                    /* a wild predicted state: its residual WILD_PREDICTOR times the
+                     * reference (the accepted steps' largest first residual; before
+                     * the first, the start state's out-of-balance force).  Seen when the
+                     * enforcement starts without the forward's contact forces: the start
+                     * acceleration M^-1 R over the small director masses put the order-2
+                     * predictor's elements at I1 - 3 ~ 17 (|R| 1e37, 25 iterations lost
+                     * before the cut).  Fall back to the lower-order predictor at once. */
+                    double R_guard = R_ref > 0.0 ? R_ref : R_initial;
+                    if (predictor_fallback < max_fallback && R_guard > 0.0 && R0 > WILD_PREDICTOR * R_guard) {
+                        snprintf(reason, sizeof reason, "residual %.3g, %.0e times the reference %.3g", R0,
+                                 WILD_PREDICTOR, R_guard);
+                        predictor_failed = 1;
                         break;
                     }
                     if (R0 == 0.0) {

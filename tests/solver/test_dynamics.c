@@ -391,6 +391,75 @@ static void test_predictor_fallback(void)
     fin_newton_result_free(&trapped);
 }
 
+/* A hook that pushes the apex with a constant force from t = 0 on: the start
+ * state is out of balance (as the enforcement's first state, where the
+ * forward's contact forces are gone and the pressure is held). */
+static int push_assemble(void *context, const fin_model *model, const double *state, double time, double *R,
+                         int tangent)
+{
+    (void)state;
+    (void)time;
+    (void)tangent;
+    const double *push = context;
+    int64_t q = model->eq[6 * (int64_t)push[0] + 2];
+    if (R && q >= 0)
+        R[q] -= push[1];
+    return FIN_OK;
+}
+
+/* The wild-predictor guard (newton.c WILD_PREDICTOR): a Lee-Sacks disc at rest
+ * with a constant 0.02 N on its apex and a light density, so that the start
+ * acceleration over the first step, dt^2/2 f/m, lifts the apex by ~3 mm in the
+ * order-2 predictor: residual 4e9 N, exp(c2 (I1 - 3)^2) large, against the
+ * start state's 0.02 N.  The guard refuses it for the order-1 predictor at
+ * once: one fallback, no cut, the one step converged (10 iterations).  Without
+ * the guard (measured, WILD_PREDICTOR set to 1e300): no fallback, the step cut
+ * once after 25 iterations, 31 in all. */
+static void test_wild_predictor_refused(void)
+{
+    quiet();
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    TEST_OK(test_mesh_disc(5.0, 4, 4, 0, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_LEE_SACKS;
+    mat.c0 = 0.1, mat.c1 = 2.0, mat.c2 = 0.3, mat.k = 10.0;
+    TEST_OK(fin_model_set_section(model, 0, 0.2, 0.0, 2, &mat));
+    pin_rim(model, mesh, 5.0);
+    double push[2] = {(double)nearest_node(mesh, 0.0, 0.0), 0.02};
+    TEST_OK(fin_model_add_hook(model, push_assemble, push, 0));
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    dyn.end_time = 1e-3;
+    dyn.ramp_time = 1e-3;
+    dyn.dt_initial = 1e-3;
+    dyn.dt_max = 1e-3;
+    dyn.dt_min = 1e-9;
+    dyn.rho_inf = 0.0;
+    dyn.density = 1e-8; /* t/mm^3: apex mass ~3e-9 t, so dt^2/2 f/m ~ 3 mm */
+    dyn.rayleigh_alpha = 1e4;
+    s.dynamic = &dyn;
+    fin_newton_result r;
+    memset(&r, 0, sizeof r);
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    if (getenv("FINESSE_TEST_VERBOSE"))
+        printf("wild predictor: %zu steps, %ld iterations, %ld fallbacks, %ld failed attempts, apex %.4g mm\n",
+               r.n_steps, r.total_iterations, r.predictor_fallbacks, r.failed_attempts,
+               model->state[6 * (size_t)push[0] + 2]);
+    TEST_CHECK(r.predictor_fallbacks >= 1, "the wild predicted state refused (%ld fallbacks)",
+               r.predictor_fallbacks);
+    TEST_CHECK(r.failed_attempts == 0, "no step cut for it (%ld failed attempts)", r.failed_attempts);
+    TEST_CHECK(r.n_steps == 1, "one step (%zu)", r.n_steps);
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
 /* A hook that pulls one node with a constant force ramped by the load factor
  * (like a CEF): R -= lambda f. */
 typedef struct pull_hook {
@@ -530,5 +599,5 @@ static void test_work_balance(void)
                "damping work = integral of 2 c K dt (trapezoid of the step records; 2e-3: two second-order rules, measured 1e-4 apart)");
 }
 
-TEST_MAIN(TEST(test_predictor_fallback), TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
+TEST_MAIN(TEST(test_predictor_fallback), TEST(test_wild_predictor_refused), TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
           TEST(test_damped_disc_settles), TEST(test_work_balance))
