@@ -34,6 +34,13 @@
  * order per step); generalized-alpha adds its dissipation of high
  * frequencies (positive).  A negative value is energy the discretization
  * created -- the check that contact does not inject energy.
+ * Start: the consistent a0 (M a0 = -R0 - c M v0) or, with
+ * zero_initial_acceleration, a0 = 0.  From rest (v0 = 0) with a linear
+ * stiffness K and a start out of balance by f, the first step solves
+ *     K_eff dq = f [(1 - am)/(2 beta) - c dt (1 - af)(1 - gamma/(2 beta))]
+ * with the consistent a0 and K_eff dq = f with a0 = 0: for rho_inf = 0 the
+ * factor is 1 - c dt/4, so heavy damping (c dt > 4) moves the first step
+ * against the force (test_dynamics: test_start_acceleration).
  * Units: mm, N, s, so mass in tonne (1 g/cm^3 = 1e-9 tonne/mm^3).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
@@ -184,9 +191,9 @@ int fin_integrator_create(const fin_model *m, const fin_dynamic_settings *s, con
     if (s->initial_velocity)
         gather(m, s->initial_velocity, g->v_n);
     memcpy(g->R_n, R0, n * sizeof *g->R_n);
-    /* M a0 + c M v0 + R0 = 0 */
+    /* M a0 + c M v0 + R0 = 0, or a0 = 0 (zero_initial_acceleration; see the header) */
     for (size_t i = 0; i < n; i++)
-        g->a_n[i] = -R0[i] / g->mass[i] - g->rayleigh_alpha * g->v_n[i];
+        g->a_n[i] = s->zero_initial_acceleration ? 0.0 : -R0[i] / g->mass[i] - g->rayleigh_alpha * g->v_n[i];
     memcpy(g->v, g->v_n, n * sizeof *g->v);
     memcpy(g->a, g->a_n, n * sizeof *g->a);
     if (m->external_force) {

@@ -27,6 +27,11 @@ typedef struct fin_dynamic_settings {
     double rayleigh_alpha; /* 1/s: damping force rayleigh_alpha M v */
     double density;        /* tonne/mm^3 (1 g/cm^3 = 1e-9) */
     const double *initial_velocity; /* 6n (mm/s), NULL: at rest */
+    /* 0: the start acceleration balances the start state (M a0 = -R0 - c M v0, the
+     * textbook start); 1: a0 = 0, for a heavily damped pseudo-transient that starts
+     * out of balance (dynamics.c: with c dt > 4 the consistent a0 reverses the
+     * first step) */
+    int zero_initial_acceleration;
 } fin_dynamic_settings;
 
 /** The integrator's state between steps (all vectors on the n_eq free equations). */

@@ -23,7 +23,7 @@
  * hopeless pass fails fast; then the run stops at the last converged pass
  * with a warning (the result is still the last converged state).
  * A dynamic case ([solver] analysis = dynamic, as the paper's) continues
- * dynamically from rest: the penalty ramps in over [enforce] ramp_time of
+ * dynamically from rest (zero velocity and acceleration): the penalty ramps in over [enforce] ramp_time of
  * time and the step lasts [enforce] duration, with the case's damping and
  * time steps (a static continuation of a closed TC2 stalled at 0.3 % of the
  * penalty ramp: the leaflets are too soft across the coaptation line for
@@ -188,6 +188,11 @@ static int run(const enforce_ctrl *c)
         dynamic.ramp_time = enforcement->ramp ? fin_config_real(cfg, "enforce", "ramp_time") : 0.0;
         if (!(dynamic.ramp_time > 0.0))
             dynamic.ramp_time = dynamic.dt_min; /* no ramp: full penalty from the first step */
+        /* at rest with a0 = 0: the start is out of balance (the forward's contact forces
+         * gone with [enforce] contact = no, or an augmentation's new multipliers), and
+         * with the heavy damping of these runs (c dt = 10: 1e5/s x 0.1 ms, 1e4/s x 1 ms)
+         * the consistent a0 would reverse the first step (dynamics.h) */
+        dynamic.zero_initial_acceleration = 1;
         dynamic_pass = dynamic;
         dynamic_pass.ramp_time = dynamic.dt_min;
         /* an augmentation only re-settles the state after a multiplier update */

@@ -460,6 +460,82 @@ static void test_wild_predictor_refused(void)
     fin_mesh_destroy(&mesh);
 }
 
+/* The start acceleration (dynamics.c, "Start"): the clamped Lee-Sacks disc at
+ * rest with a tiny constant force on its apex (1e-7 N: the response is linear,
+ * its geometric nonlinearity (w/h)^2 ~ 1e-12), one step dt with damping c.  The
+ * first step with the consistent a0 is that with a0 = 0 times
+ *     (1 - am)/(2 beta) - c dt (1 - af)(1 - gamma/(2 beta))
+ * (both solve K_eff dq = f x factor with the same K_eff): 1 - c dt/4 for
+ * rho_inf = 0 (c dt = 10: -1.5, the step reversed), and for rho_inf = 0.5
+ * and Newmark checked from their parameters.  Tolerance 1e-6 relative: the
+ * linear problem converges to round-off (2 iterations). */
+static void first_step_apex(double rho_inf, int newmark, double c, double dt, int zero_a0, double *w)
+{
+    *w = 0.0;
+    fin_mesh *mesh = NULL;
+    fin_model *model = NULL;
+    TEST_OK(test_mesh_disc(5.0, 4, 4, 0, &mesh));
+    TEST_OK(fin_model_create(mesh, &model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_LEE_SACKS;
+    mat.c0 = 0.1, mat.c1 = 2.0, mat.c2 = 0.3, mat.k = 10.0;
+    TEST_OK(fin_model_set_section(model, 0, 0.2, 0.0, 2, &mat));
+    pin_rim(model, mesh, 5.0);
+    double push[2] = {(double)nearest_node(mesh, 0.0, 0.0), 1e-7};
+    TEST_OK(fin_model_add_hook(model, push_assemble, push, 0));
+    TEST_OK(fin_model_finalize(model));
+    fin_newton_settings s;
+    fin_newton_settings_default(&s);
+    fin_dynamic_settings dyn;
+    memset(&dyn, 0, sizeof dyn);
+    dyn.end_time = dt;
+    dyn.ramp_time = dt;
+    dyn.dt_initial = dt;
+    dyn.dt_max = dt;
+    dyn.dt_min = 1e-3 * dt;
+    dyn.rho_inf = rho_inf;
+    dyn.newmark = newmark;
+    dyn.density = 1e-9;
+    dyn.rayleigh_alpha = c;
+    dyn.zero_initial_acceleration = zero_a0;
+    s.dynamic = &dyn;
+    fin_newton_result r;
+    memset(&r, 0, sizeof r);
+    TEST_OK(fin_newton_solve(model, &s, &r));
+    TEST_CHECK(r.n_steps == 1 && r.failed_attempts == 0, "one step, not cut (%zu steps, %ld cuts)", r.n_steps,
+               r.failed_attempts);
+    *w = model->state[6 * (size_t)push[0] + 2];
+    fin_newton_result_free(&r);
+    fin_model_destroy(&model);
+    fin_mesh_destroy(&mesh);
+}
+
+static void test_start_acceleration(void)
+{
+    quiet();
+    const struct {
+        double rho_inf;
+        int newmark;
+        double c, dt;
+    } runs[] = {{0.0, 0, 1e5, 1e-4}, {0.0, 0, 1e3, 1e-3}, {0.5, 0, 1e4, 1e-3}, {0.0, 1, 1e4, 1e-3}};
+    for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+        double am, af, beta, gamma;
+        fin_integrator_parameters(runs[k].rho_inf, runs[k].newmark, &am, &af, &beta, &gamma);
+        double factor = (1.0 - am) / (2.0 * beta) - runs[k].c * runs[k].dt * (1.0 - af) * (1.0 - gamma / (2.0 * beta));
+        double w_zero, w_consistent;
+        first_step_apex(runs[k].rho_inf, runs[k].newmark, runs[k].c, runs[k].dt, 1, &w_zero);
+        first_step_apex(runs[k].rho_inf, runs[k].newmark, runs[k].c, runs[k].dt, 0, &w_consistent);
+        if (getenv("FINESSE_TEST_VERBOSE"))
+            printf("start rho_inf %g newmark %d c dt %g: w(a0 = 0) %.6e, w(consistent) %.6e, ratio %.9f, "
+                   "closed form %.9f\n",
+                   runs[k].rho_inf, runs[k].newmark, runs[k].c * runs[k].dt, w_zero, w_consistent,
+                   w_consistent / w_zero, factor);
+        TEST_CHECK(w_zero > 0.0, "a0 = 0: the first step goes with the force (%g mm)", w_zero);
+        TEST_CLOSE(w_consistent / w_zero, factor, 1e-6, 1e-9, "consistent-a0 first step / zero-a0 first step");
+    }
+}
+
 /* A hook that pulls one node with a constant force ramped by the load factor
  * (like a CEF): R -= lambda f. */
 typedef struct pull_hook {
@@ -599,5 +675,5 @@ static void test_work_balance(void)
                "damping work = integral of 2 c K dt (trapezoid of the step records; 2e-3: two second-order rules, measured 1e-4 apart)");
 }
 
-TEST_MAIN(TEST(test_predictor_fallback), TEST(test_wild_predictor_refused), TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
+TEST_MAIN(TEST(test_predictor_fallback), TEST(test_wild_predictor_refused), TEST(test_start_acceleration), TEST(test_parameters), TEST(test_lumped_mass), TEST(test_cantilever_vibration),
           TEST(test_damped_disc_settles), TEST(test_work_balance))
