@@ -407,6 +407,23 @@ static int push_assemble(void *context, const fin_model *model, const double *st
     return FIN_OK;
 }
 
+/* The clamped Lee-Sacks disc (R 5 mm, h 0.2 mm, 4 x 4 + rim) with push_assemble
+ * pushing its apex by push[1] N; sets push[0] to the apex node; finalized. */
+static void pushed_disc(double push[2], fin_mesh **mesh, fin_model **model)
+{
+    TEST_OK(test_mesh_disc(5.0, 4, 4, 0, mesh));
+    TEST_OK(fin_model_create(*mesh, model));
+    fin_material mat;
+    memset(&mat, 0, sizeof mat);
+    mat.model = FIN_MATERIAL_LEE_SACKS;
+    mat.c0 = 0.1, mat.c1 = 2.0, mat.c2 = 0.3, mat.k = 10.0;
+    TEST_OK(fin_model_set_section(*model, 0, 0.2, 0.0, 2, &mat));
+    pin_rim(*model, *mesh, 5.0);
+    push[0] = (double)nearest_node(*mesh, 0.0, 0.0);
+    TEST_OK(fin_model_add_hook(*model, push_assemble, push, 0));
+    TEST_OK(fin_model_finalize(*model));
+}
+
 /* The wild-predictor guard (newton.c WILD_PREDICTOR): a Lee-Sacks disc at rest
  * with a constant 0.02 N on its apex and a light density, so that the start
  * acceleration over the first step, dt^2/2 f/m, lifts the apex by ~3 mm in the
@@ -420,17 +437,8 @@ static void test_wild_predictor_refused(void)
     quiet();
     fin_mesh *mesh = NULL;
     fin_model *model = NULL;
-    TEST_OK(test_mesh_disc(5.0, 4, 4, 0, &mesh));
-    TEST_OK(fin_model_create(mesh, &model));
-    fin_material mat;
-    memset(&mat, 0, sizeof mat);
-    mat.model = FIN_MATERIAL_LEE_SACKS;
-    mat.c0 = 0.1, mat.c1 = 2.0, mat.c2 = 0.3, mat.k = 10.0;
-    TEST_OK(fin_model_set_section(model, 0, 0.2, 0.0, 2, &mat));
-    pin_rim(model, mesh, 5.0);
-    double push[2] = {(double)nearest_node(mesh, 0.0, 0.0), 0.02};
-    TEST_OK(fin_model_add_hook(model, push_assemble, push, 0));
-    TEST_OK(fin_model_finalize(model));
+    double push[2] = {0.0, 0.02};
+    pushed_disc(push, &mesh, &model);
     fin_newton_settings s;
     fin_newton_settings_default(&s);
     fin_dynamic_settings dyn;
@@ -474,17 +482,8 @@ static void first_step_apex(double rho_inf, int newmark, double c, double dt, in
     *w = 0.0;
     fin_mesh *mesh = NULL;
     fin_model *model = NULL;
-    TEST_OK(test_mesh_disc(5.0, 4, 4, 0, &mesh));
-    TEST_OK(fin_model_create(mesh, &model));
-    fin_material mat;
-    memset(&mat, 0, sizeof mat);
-    mat.model = FIN_MATERIAL_LEE_SACKS;
-    mat.c0 = 0.1, mat.c1 = 2.0, mat.c2 = 0.3, mat.k = 10.0;
-    TEST_OK(fin_model_set_section(model, 0, 0.2, 0.0, 2, &mat));
-    pin_rim(model, mesh, 5.0);
-    double push[2] = {(double)nearest_node(mesh, 0.0, 0.0), 1e-7};
-    TEST_OK(fin_model_add_hook(model, push_assemble, push, 0));
-    TEST_OK(fin_model_finalize(model));
+    double push[2] = {0.0, 1e-7};
+    pushed_disc(push, &mesh, &model);
     fin_newton_settings s;
     fin_newton_settings_default(&s);
     fin_dynamic_settings dyn;
