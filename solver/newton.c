@@ -364,9 +364,11 @@ int fin_newton_solve(fin_model *model, const fin_newton_settings *settings,
                      * enforcement starts without the forward's contact forces: the start
                      * acceleration M^-1 R over the small director masses put the order-2
                      * predictor's elements at I1 - 3 ~ 17 (|R| 1e37, 25 iterations lost
-                     * before the cut).  Fall back to the lower-order predictor at once. */
+                     * before the cut).  Fall back to the lower-order predictor at once
+                     * (the predicted state only: not a contact AL pass's restart). */
                     double R_guard = R_ref > 0.0 ? R_ref : R_initial;
-                    if (predictor_fallback < max_fallback && R_guard > 0.0 && R0 > WILD_PREDICTOR * R_guard) {
+                    if (iteration == 1 && predictor_fallback < max_fallback && R_guard > 0.0 &&
+                        R0 > WILD_PREDICTOR * R_guard) {
                         snprintf(reason, sizeof reason, "residual %.3g, %.0e times the reference %.3g", R0,
                                  WILD_PREDICTOR, R_guard);
                         predictor_failed = 1;
