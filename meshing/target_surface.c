@@ -75,6 +75,8 @@ int fin_target_build(const fin_mesh *forward, const fin_target_settings *s, fin_
     unsigned char *keep = NULL;
     fin_edge *edges = NULL;
     int64_t *map = NULL, *ring_start = NULL, *ring = NULL, *chain = NULL;
+    int *labels = NULL, *node_label = NULL; /* leaflet label per target triangle / per node */
+    size_t *source = NULL;                  /* kept cell -> forward cell */
     fin_point_tree *tree = NULL;
     size_t n_edges = 0;
     *out = NULL;
@@ -104,6 +106,36 @@ int fin_target_build(const fin_mesh *forward, const fin_target_settings *s, fin_
         FIN_TRY(fin_error(FIN_ERR_INPUT, "every cell was removed: the target would be empty"));
     FIN_TRY(fin_mesh_create(&target));
     size_t nc = deformed->n_cells, np = deformed->n_points;
+    /* The leaflet label of each kept cell and of each node (its first kept cell's), so
+     * that every target triangle carries the leaflet it was made from (enforcement can
+     * then pull each leaflet onto its own sheet, solver/enforcement.c). */
+    const fin_array *leaflet = fin_mesh_cell_array(forward, "leaflet");
+    if (leaflet && (leaflet->type != FIN_ARRAY_INT || leaflet->components != 1))
+        leaflet = NULL;
+    if (leaflet) {
+        labels = fin_malloc((4 * nc + 8 * (size_t)deformed->offsets[nc] + 1) * sizeof *labels);
+        node_label = fin_malloc((np + 1) * sizeof *node_label);
+        if (!labels || !node_label)
+            FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+        for (size_t i = 0; i < np; i++)
+            node_label[i] = -1;
+        for (size_t c = 0, kept = 0; c < forward->n_cells; c++) {
+            if (!keep[c])
+                continue;
+            const int64_t *ids = fin_mesh_cell_points(deformed, kept);
+            for (size_t k = 0; k < fin_mesh_cell_size(deformed, kept); k++)
+                if (node_label[ids[k]] < 0)
+                    node_label[ids[k]] = leaflet->ints[c];
+            kept++;
+        }
+    }
+    source = fin_malloc((nc + 1) * sizeof *source);
+    if (!source)
+        FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
+    for (size_t c = 0, kept = 0; c < forward->n_cells; c++)
+        if (keep[c])
+            source[kept++] = c;
+#define CELL_LABEL(c) (leaflet ? leaflet->ints[source[c]] : 0)
     if (!s->remesh) {
         /* Plain: the FE nodes used by kept cells, renumbered. */
         map = fin_malloc((np + 1) * sizeof *map);
@@ -126,8 +158,13 @@ int fin_target_build(const fin_mesh *forward, const fin_target_settings *s, fin_
         for (size_t c = 0; c < nc; c++) {
             const int64_t *ids = fin_mesh_cell_points(deformed, c);
             FIN_TRY(add_triangle(target, map[ids[0]], map[ids[1]], map[ids[2]]));
-            if (fin_mesh_cell_size(deformed, c) == 4)
+            if (labels)
+                labels[target->n_cells - 1] = CELL_LABEL(c);
+            if (fin_mesh_cell_size(deformed, c) == 4) {
                 FIN_TRY(add_triangle(target, map[ids[0]], map[ids[2]], map[ids[3]]));
+                if (labels)
+                    labels[target->n_cells - 1] = CELL_LABEL(c);
+            }
         }
     } else {
         FIN_TRY(fin_mesh_edges(deformed, &edges, &n_edges, NULL));
@@ -149,6 +186,8 @@ int fin_target_build(const fin_mesh *forward, const fin_target_settings *s, fin_
                 size_t e0 = edge_index(edges, n_edges, ids[k], ids[(k + 1) % n]);
                 size_t e1 = edge_index(edges, n_edges, ids[(k + 1) % n], ids[(k + 2) % n]);
                 FIN_TRY(add_triangle(target, (int64_t)c, (int64_t)(nc + e0), (int64_t)(nc + e1)));
+                if (labels)
+                    labels[target->n_cells - 1] = CELL_LABEL(c);
             }
         }
         /* Corners: per node, the ring of (next-edge midpoint -> prev-edge midpoint) links. */
@@ -213,10 +252,19 @@ int fin_target_build(const fin_mesh *forward, const fin_target_settings *s, fin_
                     break; /* open fan ends */
                 cur = next;
             }
-            for (size_t i = 1; i + 1 < len; i++)
+            for (size_t i = 1; i + 1 < len; i++) {
                 FIN_TRY(add_triangle(target, (int64_t)(nc + (size_t)chain[0]), (int64_t)(nc + (size_t)chain[i]),
                                      (int64_t)(nc + (size_t)chain[i + 1])));
+                if (labels)
+                    labels[target->n_cells - 1] = node_label[v];
+            }
         }
+    }
+#undef CELL_LABEL
+    if (labels) {
+        fin_array *out_labels = NULL;
+        FIN_TRY(fin_mesh_add_cell_array(target, "leaflet", FIN_ARRAY_INT, 1, &out_labels));
+        memcpy(out_labels->ints, labels, target->n_cells * sizeof *labels);
     }
     if (s->noise_sigma > 0)
         FIN_TRY(add_noise(target, s->noise_sigma, s->seed));
@@ -248,5 +296,8 @@ cleanup:
     fin_free(ring_start);
     fin_free(ring);
     fin_free(chain);
+    fin_free(labels);
+    fin_free(node_label);
+    fin_free(source);
     return status;
 }

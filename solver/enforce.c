@@ -165,6 +165,8 @@ static int run(const enforce_ctrl *c)
         .ramp_target = fin_config_bool(cfg, "enforce", "ramp_target"),
         .annulus_rows = (int)fin_config_int(cfg, "enforce", "annulus_rows"),
     };
+    const char *match = fin_config_string(cfg, "enforce", "match_leaflets");
+    es.match_leaflets = strcmp(match, "yes") == 0 ? 1 : strcmp(match, "no") == 0 ? 0 : -1;
     FIN_TRY(fin_enforcement_create(forward, model, c->target_path,
                                    fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));
     FIN_TRY(fin_model_add_hook(model, fin_enforcement_assemble, enforcement, 1));
@@ -179,6 +181,9 @@ static int run(const enforce_ctrl *c)
              "penalty %.4g MPa/mm (automatic E/h = %.4g MPa/mm)",
              model->n_nodes, model->n_eq, enforced_faces, enforcement->n_faces,
              enforcement->n_triangles, enforcement->penalty, enforcement->penalty_auto);
+    if (enforcement->n_groups > 0)
+        fin_info("leaflet matching: each face seeks its own leaflet's target triangles (%zu leaflets in the "
+                 "target)", enforcement->n_groups);
 
     fin_newton_settings s;
     fin_setup_newton_settings(cfg, &s);
@@ -376,6 +381,7 @@ static int run(const enforce_ctrl *c)
     json_object_set_new(meta, "penalty", json_real(enforcement->penalty));
     json_object_set_new(meta, "penalty_automatic", json_real(enforcement->penalty_auto));
     json_object_set_new(meta, "faces_enforced", json_integer((json_int_t)enforced_faces));
+    json_object_set_new(meta, "leaflets_matched", json_integer((json_int_t)enforcement->n_groups));
     json_object_set_new(meta, "points_without_hit", json_integer(enforcement->misses));
     json_object_set_new(meta, "gap_median_abs", json_real(median));
     json_object_set_new(meta, "gap_max_abs", json_real(maximum));

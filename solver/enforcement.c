@@ -115,12 +115,95 @@ static int mark_omitted(const fin_mesh *mesh, const char *omit_regions, int annu
     return FIN_OK;
 }
 
+/* Leaflet matching: sort the target triangles by the "leaflet" label of their cell
+ * (stable, so each group keeps the target's order), one BVH per label, and each FE
+ * face pointed at the group of its own cell's label.  A leaflet pulled onto the other
+ * leaflet's sheet (the nearest hit where two coapting sheets lie a thickness apart)
+ * then cannot happen. */
+static int group_by_leaflet(fin_enforcement *e, const fin_array *target_leaflet, const int64_t *parent,
+                            const fin_array *mesh_leaflet)
+{
+    int status = FIN_OK;
+    size_t n = e->n_triangles;
+    int *label = fin_malloc((n + 1) * sizeof *label);
+    int64_t *sorted = fin_malloc((3 * n + 1) * sizeof *sorted);
+    if (!label || !sorted) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (leaflet groups of %zu triangles)", n);
+        goto cleanup;
+    }
+    for (size_t t = 0; t < n; t++)
+        label[t] = target_leaflet->ints[parent[t]];
+    /* the distinct labels, ascending (a valve has two or three leaflets) */
+    e->group_label = fin_malloc((n + 1) * sizeof *e->group_label);
+    e->group_start = fin_calloc(n + 2, sizeof *e->group_start);
+    if (!e->group_label || !e->group_start) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (leaflet groups)");
+        goto cleanup;
+    }
+    for (size_t t = 0; t < n; t++) {
+        size_t g = 0;
+        while (g < e->n_groups && e->group_label[g] < label[t])
+            g++;
+        if (g < e->n_groups && e->group_label[g] == label[t])
+            continue;
+        memmove(e->group_label + g + 1, e->group_label + g, (e->n_groups - g) * sizeof *e->group_label);
+        e->group_label[g] = label[t];
+        e->n_groups++;
+    }
+    size_t filled = 0;
+    for (size_t g = 0; g < e->n_groups; g++) {
+        e->group_start[g] = filled;
+        for (size_t t = 0; t < n; t++)
+            if (label[t] == e->group_label[g]) {
+                memcpy(sorted + 3 * filled, e->triangles + 3 * t, 3 * sizeof *sorted);
+                filled++;
+            }
+    }
+    e->group_start[e->n_groups] = filled;
+    memcpy(e->triangles, sorted, 3 * n * sizeof *sorted);
+    e->group_bvh = fin_calloc(e->n_groups + 1, sizeof *e->group_bvh);
+    e->face_group = fin_malloc((e->n_faces + 1) * sizeof *e->face_group);
+    if (!e->group_bvh || !e->face_group) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory (leaflet groups)");
+        goto cleanup;
+    }
+    for (size_t g = 0; g < e->n_groups; g++)
+        FIN_TRY(fin_bvh_create(e->target->n_points, e->target->points, e->group_start[g + 1] - e->group_start[g],
+                               e->triangles + 3 * e->group_start[g], &e->group_bvh[g]));
+    for (size_t face = 0; face < e->n_faces; face++) {
+        e->face_group[face] = -1;
+        for (size_t g = 0; g < e->n_groups; g++)
+            if (e->group_label[g] == mesh_leaflet->ints[face])
+                e->face_group[face] = (int)g;
+    }
+cleanup:
+    fin_free(label);
+    fin_free(sorted);
+    return status;
+}
+
+/* The target query of one face: the whole target, or its leaflet's group (NULL when
+ * the target has no triangle of that leaflet). */
+static int face_query(const fin_enforcement *e, size_t face, fin_enforce_target *query)
+{
+    *query = e->query;
+    if (e->n_groups == 0)
+        return 1;
+    int g = e->face_group[face];
+    if (g < 0)
+        return 0;
+    query->bvh = e->group_bvh[g];
+    query->triangles = e->triangles + 3 * e->group_start[g];
+    return 1;
+}
+
 int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const char *target_path,
                            const char *omit_regions, const fin_enforcement_settings *settings,
                            fin_enforcement **out)
 {
     int status = FIN_OK;
     fin_enforcement *e = NULL;
+    int64_t *parent = NULL;
     *out = NULL;
     if (!(settings->penalty >= 0.0) || !(settings->penalty_scale > 0.0) ||
         !(settings->search_radius > 0.0) || !(settings->gap_saturation >= 0.0) || settings->annulus_rows < 1)
@@ -140,9 +223,24 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
         status = fin_error(FIN_ERR_INPUT, "%s: the target surface has no triangles or quads", target_path);
         goto cleanup;
     }
-    FIN_TRY(fin_mesh_triangulate(e->target, &e->triangles, &e->n_triangles, NULL));
-    FIN_TRY(fin_bvh_create(e->target->n_points, e->target->points, e->n_triangles, e->triangles,
-                           &e->bvh));
+    e->n_faces = model->n_elements;
+    FIN_TRY(fin_mesh_triangulate(e->target, &e->triangles, &e->n_triangles, &parent));
+    const fin_array *target_leaflet = fin_mesh_cell_array(e->target, "leaflet");
+    const fin_array *mesh_leaflet = fin_mesh_cell_array(mesh, "leaflet");
+    int labelled = target_leaflet && target_leaflet->type == FIN_ARRAY_INT && target_leaflet->components == 1 &&
+                   mesh_leaflet && mesh_leaflet->type == FIN_ARRAY_INT && mesh_leaflet->components == 1;
+    if (settings->match_leaflets == 1 && !labelled) {
+        status = fin_error(FIN_ERR_INPUT,
+                           "[enforce] match_leaflets = yes, but %s: an int cell array \"leaflet\" is "
+                           "missing (the target %s, the mesh %s)",
+                           target_path, target_leaflet ? "has one" : "has none", mesh_leaflet ? "has one" : "has none");
+        goto cleanup;
+    }
+    if (settings->match_leaflets != 0 && labelled)
+        FIN_TRY(group_by_leaflet(e, target_leaflet, parent, mesh_leaflet));
+    else
+        FIN_TRY(fin_bvh_create(e->target->n_points, e->target->points, e->n_triangles, e->triangles,
+                               &e->bvh));
     e->query.bvh = e->bvh;
     e->query.points = e->target->points;
     e->query.triangles = e->triangles;
@@ -150,7 +248,6 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     e->query.gap_saturation = settings->gap_saturation;
     e->ramp_target = settings->ramp && settings->ramp_target;
     e->query.repulsive_only = !settings->tension;
-    e->n_faces = model->n_elements;
     e->active = fin_malloc(e->n_faces);
     e->points = fin_calloc(4 * e->n_faces, sizeof *e->points);
     if (!e->active || !e->points) {
@@ -177,6 +274,7 @@ int fin_enforcement_create(const fin_mesh *mesh, const fin_model *model, const c
     e = NULL;
 cleanup:
     fin_enforcement_destroy(&e);
+    fin_free(parent);
     return status;
 }
 
@@ -186,6 +284,12 @@ void fin_enforcement_destroy(fin_enforcement **enforcement)
         return;
     fin_enforcement *e = *enforcement;
     fin_bvh_destroy(&e->bvh);
+    for (size_t g = 0; g < e->n_groups; g++)
+        fin_bvh_destroy(&e->group_bvh[g]);
+    fin_free(e->group_bvh);
+    fin_free(e->group_label);
+    fin_free(e->group_start);
+    fin_free(e->face_group);
     fin_free(e->triangles);
     fin_mesh_destroy(&e->target);
     fin_free(e->active);
@@ -224,7 +328,9 @@ int fin_enforcement_assemble(void *enforcement, const fin_model *model, const do
             double x[12], f[12];
             face_nodes(model, state, face, x, NULL);
             fin_enforce_point *points = e->points + 4 * face;
-            fin_enforce_face(&e->query, x, 0.0, points, f, NULL);
+            fin_enforce_target query;
+            if (face_query(e, face, &query))
+                fin_enforce_face(&query, x, 0.0, points, f, NULL);
             for (int q = 0; q < 4; q++)
                 points[q].gap_start = points[q].triangle >= 0 ? points[q].gap : 0.0;
         }
@@ -246,7 +352,8 @@ int fin_enforcement_assemble(void *enforcement, const fin_model *model, const do
         int64_t before[4];
         for (int q = 0; q < 4; q++)
             before[q] = points[q].triangle;
-        int found = fin_enforce_face(&e->query, x, penalty, points, f, tangent ? K : NULL);
+        fin_enforce_target query;
+        int found = face_query(e, face, &query) ? fin_enforce_face(&query, x, penalty, points, f, tangent ? K : NULL) : 0;
         for (int q = 0; q < 4; q++)
             switches += points[q].triangle != before[q]; /* another triangle, or hit <-> miss */
         hits += found;

@@ -34,14 +34,25 @@ typedef struct fin_enforcement_settings {
     double gap_saturation; /* mm: traction eps g_s tanh(g / g_s); 0: eps g */
     int ramp_target;       /* with ramp: ramp the target in (full eps on g - (1 - r) g_0), not eps */
     int annulus_rows;      /* rows of faces in the "annulus" omitted region (>= 1) */
+    int match_leaflets;    /* 1: each face seeks only the target triangles of its own leaflet
+                              (int cell array "leaflet" in mesh and target); 0: all of them;
+                              -1 (auto): 1 when both carry the array */
 } fin_enforcement_settings;
 
 typedef struct fin_enforcement {
     fin_mesh *target;          /* the target surface (owned) */
     int64_t *triangles;        /* its triangles (3 per triangle) */
     size_t n_triangles;
-    fin_bvh *bvh;
+    fin_bvh *bvh;              /* over all triangles (no leaflet matching) */
     fin_enforce_target query;
+    /* leaflet matching (n_groups > 0): the triangles sorted by leaflet label, group g
+     * the triangles [group_start[g], group_start[g + 1]) with its own BVH; each face
+     * queries the group of its leaflet (face_group, -1: no target triangle of it) */
+    size_t n_groups;
+    int *group_label;
+    size_t *group_start;
+    fin_bvh **group_bvh;
+    int *face_group;
     size_t n_faces;            /* = model elements */
     unsigned char *active;     /* per face: 1 enforced, 0 omitted */
     fin_enforce_point *points; /* 4 per face */

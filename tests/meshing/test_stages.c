@@ -288,6 +288,24 @@ static void test_target(void)
      * warped quads differ from their chords by O(h^2 curvature): within 1 %. */
     TEST_CLOSE(tq.area, q.area, 0, 0.01, "medial-dual re-mesh keeps the area but the boundary corners");
     TEST_CHECK(tq.n_inverted == 0 && tq.n_inconsistent == 0, "target triangles consistently oriented");
+    /* every triangle carries the leaflet it was made from: a cell's diamonds (first
+     * vertex its centre, id < n_cells) its label; a node's corner fan one of 1, 2 */
+    const fin_array *mesh_leaflet = fin_mesh_cell_array(mesh, "leaflet");
+    const fin_array *target_leaflet = fin_mesh_cell_array(target, "leaflet");
+    TEST_CHECK(mesh_leaflet && target_leaflet && target_leaflet->type == FIN_ARRAY_INT,
+               "leaflet cell array in the mesh and the re-meshed target");
+    size_t diamonds = 0, wrong = 0;
+    for (size_t t = 0; t < target->n_cells; t++) {
+        int64_t first = fin_mesh_cell_points(target, t)[0];
+        if (first < (int64_t)mesh->n_cells) {
+            diamonds++;
+            wrong += target_leaflet->ints[t] != mesh_leaflet->ints[first];
+        } else
+            wrong += target_leaflet->ints[t] != 1 && target_leaflet->ints[t] != 2;
+    }
+    TEST_CHECK(diamonds == (size_t)mesh->offsets[mesh->n_cells] && wrong == 0,
+               "%zu diamonds (%lld expected: one per cell corner), %zu triangles with a wrong leaflet", diamonds,
+               (long long)mesh->offsets[mesh->n_cells], wrong);
     fin_mesh_destroy(&target);
     /* noise: same seed, same surface; the offsets along the normals have std sigma */
     TEST_CHECK(test_run(out, sizeof out, "%s/finesse-target %s -o %s/n1.vtkhdf --remesh --noise 0.1 --seed 7",
@@ -327,6 +345,24 @@ static void test_target(void)
         kept += com->ints[c] == 0;
     TEST_CHECK(target->n_cells == 2 * kept, "plain split: 2 triangles per kept quad (%zu vs %zu)", target->n_cells,
                2 * kept);
+    fin_mesh_destroy(&target);
+    /* plain, as .vtk (which keeps cell arrays): triangles 2k and 2k + 1 are the k-th kept
+     * quad's, with its leaflet label */
+    TEST_CHECK(test_run(out, sizeof out, "%s/finesse-target %s -o %s/cut.vtk --remove commissure", test_bin_dir(),
+                        fwd, dir) == 0, "%s", out);
+    snprintf(path, sizeof path, "%s/cut.vtk", dir);
+    TEST_OK(fin_mesh_read(path, &target));
+    target_leaflet = fin_mesh_cell_array(target, "leaflet");
+    TEST_CHECK(target_leaflet && target->n_cells == 2 * kept, "plain target with leaflet labels");
+    wrong = 0;
+    for (size_t c = 0, k = 0; c < mesh->n_cells; c++) {
+        if (com->ints[c])
+            continue;
+        wrong += target_leaflet->ints[2 * k] != mesh_leaflet->ints[c];
+        wrong += target_leaflet->ints[2 * k + 1] != mesh_leaflet->ints[c];
+        k++;
+    }
+    TEST_CHECK(wrong == 0, "%zu plain triangles with another leaflet than their quad's", wrong);
     fin_mesh_destroy(&target);
     /* no displacement: refused, nothing written */
     rc = test_run(out, sizeof out, "%s/finesse-target %s/mesh.vtkhdf -o %s/bad.vtk", test_bin_dir(), dir, dir);

@@ -525,6 +525,105 @@ static void test_enforce_far_target(void)
     TEST_CHECK(!test_file_exists(out), "output written despite the failure");
 }
 
+/* (g) leaflet matching.  The plate's cells carry leaflet labels by column: x in
+ * [0,4] leaflet 1, [4,6] leaflet 3, [6,10] leaflet 2; the target is two sheets, one
+ * of leaflet 1 at z = +0.15 mm and one of leaflet 2 at z = -0.05 mm, both over the
+ * whole plate.  With a penalty of 1e-6 MPa/mm the plate hardly moves (at most a
+ * load of 1.5e-7 MPa on the simply supported plate of D = 0.0114 N mm: w = 0.00406 q
+ * L^4 / D = 5.3e-4 mm; a smaller penalty leaves Newton's relative tests at round-off),
+ * so the gaps are the
+ * geometric ones: with matching, +0.15 where a node's faces are of leaflet 1,
+ * -0.05 where of leaflet 2, and no hit at all on leaflet 3 (nodes x = 5; the 20
+ * faces' 80 Gauss points counted without a hit); without, the nearest sheet
+ * (-0.05) everywhere.  Tolerance 1e-3 mm: the plate's motion (5.3e-4 mm at most)
+ * and the .vtk text round trip of the target (1e-6); the values told apart differ by
+ * 0.05 mm or more. */
+static void test_enforce_leaflet_matching(void)
+{
+    const char *dir = test_tmp_dir();
+    char forward[512], target[512], plane[512], ini[512], out[512], log[8192];
+    fin_mesh *mesh = NULL, *sheets = NULL;
+    TEST_OK(plate_mesh(0, &mesh));
+    fin_array *u = NULL, *leaflet = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
+    memset(u->reals, 0, 3 * mesh->n_points * sizeof *u->reals);
+    TEST_OK(fin_mesh_add_cell_array(mesh, "leaflet", FIN_ARRAY_INT, 1, &leaflet));
+    for (size_t e = 0; e < mesh->n_cells; e++) {
+        int column = (int)(e / PLATE_N); /* cell index i * ny + j (mesh_gen.h) */
+        leaflet->ints[e] = column < 4 ? 1 : column < 6 ? 3 : 2;
+    }
+    snprintf(forward, sizeof forward, "%s/labelled.vtkhdf", dir);
+    TEST_OK(fin_mesh_write(mesh, forward, FIN_SPACE_LPS));
+    fin_mesh_destroy(&mesh);
+    /* the two sheets in one target, each over [-2, 12]^2 in 7 x 7 squares of 2 triangles */
+    TEST_OK(fin_mesh_create(&sheets));
+    const int n = 7;
+    const double z[2] = {0.15, -0.05};
+    double xyz[2 * 64 * 3];
+    for (int s = 0; s < 2; s++)
+        for (int j = 0; j <= n; j++)
+            for (int i = 0; i <= n; i++) {
+                double *p = xyz + 3 * (64 * s + 8 * j + i);
+                p[0] = -2.0 + 14.0 * i / n;
+                p[1] = -2.0 + 14.0 * j / n;
+                p[2] = z[s];
+            }
+    TEST_OK(fin_mesh_set_points(sheets, 128, xyz));
+    for (int s = 0; s < 2; s++)
+        for (int j = 0; j < n; j++)
+            for (int i = 0; i < n; i++) {
+                int64_t a = 64 * s + 8 * j + i;
+                int64_t t1[3] = {a, a + 1, a + 9}, t2[3] = {a, a + 9, a + 8};
+                TEST_OK(fin_mesh_add_cell(sheets, FIN_CELL_TRIANGLE, 3, t1));
+                TEST_OK(fin_mesh_add_cell(sheets, FIN_CELL_TRIANGLE, 3, t2));
+            }
+    fin_array *sheet_leaflet = NULL;
+    TEST_OK(fin_mesh_add_cell_array(sheets, "leaflet", FIN_ARRAY_INT, 1, &sheet_leaflet));
+    for (size_t t = 0; t < sheets->n_cells; t++)
+        sheet_leaflet->ints[t] = t < sheets->n_cells / 2 ? 1 : 2;
+    snprintf(target, sizeof target, "%s/sheets.vtk", dir);
+    TEST_OK(fin_mesh_write(sheets, target, FIN_SPACE_LPS));
+    fin_mesh_destroy(&sheets);
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    const char *tiny = "--set enforce.penalty=0.001kPa/mm --set enforce.augmented=no";
+    for (int matching = 0; matching <= 1; matching++) {
+        char sets[256];
+        snprintf(sets, sizeof sets, "%s --set enforce.match_leaflets=%s", tiny, matching ? "auto" : "no");
+        snprintf(out, sizeof out, "%s/matching%d.vtkhdf", dir, matching);
+        int rc = run_enforce(log, sizeof log, forward, target, ini, out, sets);
+        TEST_CHECK(rc == 0, "match_leaflets %d: exit %d: %s", matching, rc, log);
+        fin_mesh *m = NULL;
+        TEST_OK(read_result(out, &m));
+        const fin_array *g = point_array(m, "enforce_gap");
+        TEST_CHECK(g != NULL, "no enforce_gap");
+        for (size_t a = 0; a < m->n_points; a++) {
+            double x = m->points[3 * a];
+            double expect = !matching ? -0.05 : x < 4.5 ? 0.15 : x < 5.5 ? 0.0 : -0.05;
+            TEST_CHECK(fabs(g->reals[a] - expect) <= 1e-3, "match_leaflets %d, node %zu (x = %g): gap %.8f, %.2f expected",
+                       matching, a, x, g->reals[a], expect);
+        }
+        json_t *meta = json_object_get(m->metadata, "enforce");
+        long long without = (long long)json_integer_value(json_object_get(meta, "points_without_hit"));
+        TEST_CHECK(without == (matching ? 80 : 0), "match_leaflets %d: %lld points without a hit, %d expected",
+                   matching, without, matching ? 80 : 0);
+        long long matched = (long long)json_integer_value(json_object_get(meta, "leaflets_matched"));
+        TEST_CHECK(matched == (matching ? 2 : 0), "match_leaflets %d: leaflets_matched %lld, %d expected", matching,
+                   matched, matching ? 2 : 0);
+        fin_mesh_destroy(&m);
+    }
+    /* match_leaflets = yes with a target that has no labels: one message naming the
+     * file and the array, no output */
+    snprintf(plane, sizeof plane, "%s/plane-unlabelled.stl", dir);
+    TEST_OK(write_target(plane, -2.0, 12.0, TARGET_D, 2, 0));
+    snprintf(out, sizeof out, "%s/matching-refused.vtkhdf", dir);
+    int rc = run_enforce(log, sizeof log, forward, plane, ini, out, "--set enforce.match_leaflets=yes");
+    TEST_CHECK(rc == 1, "match_leaflets = yes, unlabelled target: exit %d (1 expected): %s", rc, log);
+    TEST_CHECK(strstr(log, "plane-unlabelled.stl") && strstr(log, "leaflet"),
+               "message does not name the target and the array: %s", log);
+    TEST_CHECK(!test_file_exists(out), "output written despite the refusal");
+}
+
 /* (f) bad settings and inputs: one clear message, exit 1 or 2, no output. */
 static void test_enforce_bad_settings(void)
 {
@@ -574,5 +673,5 @@ TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_outp
           TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band),
           TEST(test_enforce_own_contact_and_damping),
           TEST(test_enforce_partial_target),
-          TEST(test_enforce_far_target),
+          TEST(test_enforce_far_target), TEST(test_enforce_leaflet_matching),
           TEST(test_enforce_bad_settings))
