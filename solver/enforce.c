@@ -122,6 +122,30 @@ static json_t *pass_json(int pass, const fin_enforcement *e, const fin_newton_re
                      "points_without_hit", (json_int_t)e->misses, "wall_time", seconds);
 }
 
+/* Add one Newton solve's counters and timings to @p sum (the stage's totals are
+ * over the penalty step and every augmentation attempt, not the last solve's). */
+static void add_solve_counts(fin_newton_result *sum, const fin_newton_result *r)
+{
+    sum->total_iterations += r->total_iterations;
+    sum->n_steps += r->n_steps;
+    sum->seconds_total += r->seconds_total;
+    sum->failed_attempts += r->failed_attempts;
+    sum->assemblies += r->assemblies;
+    sum->seconds_assembly += r->seconds_assembly;
+    sum->contact_augmentations += r->contact_augmentations;
+    sum->contact_unsettled += r->contact_unsettled;
+    sum->contact_freezes += r->contact_freezes;
+    sum->predictor_fallbacks += r->predictor_fallbacks;
+    sum->solver.factorizations += r->solver.factorizations;
+    sum->solver.symbolic_analyses += r->solver.symbolic_analyses;
+    sum->solver.solves += r->solver.solves;
+    sum->solver.seconds_symbolic += r->solver.seconds_symbolic;
+    sum->solver.seconds_factor += r->solver.seconds_factor;
+    sum->solver.seconds_solve += r->solver.seconds_solve;
+    if (r->solver.last_method)
+        sum->solver.last_method = r->solver.last_method;
+}
+
 static int run(const enforce_ctrl *c)
 {
     int status = FIN_OK;
@@ -230,8 +254,9 @@ static int run(const enforce_ctrl *c)
         goto cleanup;
     json_array_append_new(passes, pass_json(0, enforcement, &result, 0.0, omp_get_wtime() - t_pass,
                                             "converged"));
-    long total_iterations = result.total_iterations, total_steps = (long)result.n_steps;
-    double seconds_solve = result.seconds_total;
+    fin_newton_result sum; /* counters and timings of every solve of this stage */
+    memset(&sum, 0, sizeof sum);
+    add_solve_counts(&sum, &result);
 
     /* augmented-Lagrangian passes at the full penalty */
     int passes_done = 0, al_converged = !augmented;
@@ -288,9 +313,7 @@ static int run(const enforce_ctrl *c)
             fin_log_capture(1);
             outcome = fin_newton_solve(model, &sa, &result);
             fin_log_capture(0);
-            total_iterations += result.total_iterations;
-            total_steps += (long)result.n_steps;
-            seconds_solve += result.seconds_total;
+            add_solve_counts(&sum, &result);
             if (outcome == FIN_OK)
                 break;
             /* back to the last converged state with half the multiplier update */
@@ -368,11 +391,21 @@ static int run(const enforce_ctrl *c)
     double median = 0.0, maximum = 0.0;
     fin_enforcement_gap_stats(enforcement, &median, &maximum);
     meta = json_object();
-    json_t *totals = fin_setup_totals_json(&result, model);
+    /* the totals over all solves; the energy balance is the last solve's (its steps) */
+    fin_newton_result totals_result = result;
+    totals_result.total_iterations = sum.total_iterations;
+    totals_result.seconds_total = sum.seconds_total;
+    totals_result.failed_attempts = sum.failed_attempts;
+    totals_result.assemblies = sum.assemblies;
+    totals_result.seconds_assembly = sum.seconds_assembly;
+    totals_result.contact_augmentations = sum.contact_augmentations;
+    totals_result.contact_unsettled = sum.contact_unsettled;
+    totals_result.contact_freezes = sum.contact_freezes;
+    totals_result.predictor_fallbacks = sum.predictor_fallbacks;
+    totals_result.solver = sum.solver;
+    json_t *totals = fin_setup_totals_json(&totals_result, model);
     json_object_set_new(totals, "wall_time", json_real(omp_get_wtime() - t_begin));
-    json_object_set_new(totals, "solve_wall_time", json_real(seconds_solve));
-    json_object_set_new(totals, "steps", json_integer(total_steps));
-    json_object_set_new(totals, "iterations", json_integer(total_iterations));
+    json_object_set_new(totals, "steps", json_integer((json_int_t)sum.n_steps));
     json_object_set_new(totals, "augmentations", json_integer(passes_done));
     json_object_set_new(totals, "time_enforcement_search", json_real(enforcement->seconds_search));
     json_object_set_new(meta, "settings", fin_config_to_json(cfg));
@@ -411,7 +444,7 @@ static int run(const enforce_ctrl *c)
     fin_info("enforced: |gap| median %.4g mm, max %.4g mm; %d augmentations%s; %ld iterations, %.3f s",
              median, maximum, passes_done,
              augmented ? (al_converged ? " (converged)" : " (tolerance not reached)") : "",
-             total_iterations, omp_get_wtime() - t_begin);
+             sum.total_iterations, omp_get_wtime() - t_begin);
 cleanup:
     json_decref(passes);
     json_decref(meta);

@@ -281,6 +281,25 @@ static void test_enforce_penalty_balance(void)
     TEST_CHECK(fabs(al) < 0.1 * gaps[1],
                "AL gap %g not below a tenth of the penalty gap %g (each pass shrinks it by k/(k+eps A))", al,
                gaps[1]);
+    /* the totals are over every solve of the stage: the iterations those of the passes
+     * (pass 0 the penalty step) added up, and every iteration assembles at least once,
+     * so the assemblies are at least as many (the totals once held the last pass's
+     * assemblies and timings next to the summed iterations) */
+    json_t *totals = json_object_get(meta, "totals");
+    long long pass_iterations = 0;
+    for (size_t k = 0; k < json_array_size(hist); k++)
+        pass_iterations += (long long)json_integer_value(json_object_get(json_array_get(hist, k), "iterations"));
+    long long iterations = (long long)json_integer_value(json_object_get(totals, "iterations"));
+    long long assemblies = (long long)json_integer_value(json_object_get(totals, "assemblies"));
+    TEST_CHECK(iterations == pass_iterations, "totals: %lld iterations, the passes %lld", iterations,
+               pass_iterations);
+    TEST_CHECK(assemblies >= iterations, "totals: %lld assemblies for %lld iterations", assemblies, iterations);
+    double solve = json_real_value(json_object_get(totals, "solve_wall_time"));
+    double parts = json_real_value(json_object_get(totals, "time_assembly")) +
+                   json_real_value(json_object_get(totals, "time_factorization")) +
+                   json_real_value(json_object_get(totals, "time_solve"));
+    TEST_CHECK(parts > 0.0 && parts <= solve, "totals: assembly + factorization + solve %g s, solve wall %g s",
+               parts, solve);
     fin_mesh_destroy(&m);
 }
 
