@@ -213,7 +213,8 @@ NIGHTLY_DIR  ?= configs
 NIGHTLY_JOBS ?= 2
 NIGHTLY_STEP_TIMEOUT ?= 3600
 # make study-NAME [STUDY_CASES=tc1,tc2,tc3|path/to/case,...] [STUDY_SAMPLES=N]
-# [STUDY_SEED=S] [STUDY_JOBS=2]: pipeline/study NAME into $(RUNS)/study-NAME/.
+# [STUDY_SEED=S] [STUDY_JOBS=2] [STUDY_SET='section.key=value; ...']: pipeline/study NAME
+# into $(RUNS)/study-NAME/ (STUDY_SET changes the case files first, truth included).
 STUDY_CASES  ?= tc1
 STUDY_JOBS   ?= 2
 PIPE_STUDIES := runtime penalty al-tolerance pressure noise c0 c1 c2 thickness cef regions free-edge
@@ -229,7 +230,8 @@ report: $(BIN)/finesse-report
 
 $(addprefix study-,$(PIPE_STUDIES)): study-%: pipe-stages
 	$(Q)$(PIPE_ENV) pipeline/study $* --cases $(STUDY_CASES) --runs $(RUNS) -j $(STUDY_JOBS) --bin $(BIN) \
-	    --build $(BUILD) $(if $(STUDY_SAMPLES),--samples $(STUDY_SAMPLES)) $(if $(STUDY_SEED),--seed $(STUDY_SEED))
+	    --build $(BUILD) $(if $(STUDY_SAMPLES),--samples $(STUDY_SAMPLES)) $(if $(STUDY_SEED),--seed $(STUDY_SEED)) \
+	    $(if $(STUDY_SET),--set '$(STUDY_SET)')
 studies: $(addprefix study-,$(PIPE_STUDIES))
 
 # The Slurm path on a single-node Slurm started on localhost (root; installs slurm-wlm).

@@ -245,10 +245,23 @@ def main():
         if os.access(os.path.join(BIN, "finesse-enforce"), os.X_OK):
             srun = os.path.join(tmp, "study")
             r = subprocess.run([os.path.join(ROOT, "pipeline", "study"), "pressure", "--cases", case, "--runs", srun,
-                                "-j", "2", "--bin", BIN, "--build", BUILD, "--samples", "2"],
+                                "-j", "2", "--bin", BIN, "--build", BUILD, "--samples", "2",
+                                "--set", "material.c0 = 0.11 MPa; mesh.element_size=4.5 mm"],
                                capture_output=True, text=True, env=env)
             check(r.returncode == 0, "study pressure failed:\n" + r.stdout[-1500:] + r.stderr[-1500:])
             v = [os.path.join(srun, "study-pressure", "tiny-pressure-%d" % k) for k in range(2)]
+            # --set changes every variant's case file (truth included) before the study's keys.
+            study = load_script("study")
+            for d in v:
+                ini = os.path.join(srun, "study-pressure", "cases", os.path.basename(d), "case.ini")
+                lines = open(ini).readlines() if os.path.exists(ini) else []
+                check(study.ini_get(lines, "material", "c0") == "0.11 MPa" and
+                      study.ini_get(lines, "mesh", "element_size") == "4.5 mm",
+                      "study --set: %s lacks c0 0.11 MPa / element_size 4.5 mm" % ini)
+            r2 = subprocess.run([os.path.join(ROOT, "pipeline", "study"), "pressure", "--cases", case, "--runs", srun,
+                                 "--set", "c0 = 1"], capture_output=True, text=True, env=env)
+            check(r2.returncode == 2 and "SECTION.KEY=VALUE" in r2.stderr, "study --set without a section: %d %s"
+                  % (r2.returncode, r2.stderr))
 
             def log_of(d, step):
                 path = os.path.join(d, "logs", step + ".log")
