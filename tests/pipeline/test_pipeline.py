@@ -11,6 +11,8 @@ temporary folder.  The stage binaries are FINESSE_BIN (default bin/); make is to
 harness's RESULT line on success (tests/run); exit status 0 passed or skipped, 1 failed.
 """
 import csv
+import contextlib
+import io
 import json
 import os
 import shutil
@@ -110,6 +112,20 @@ def check_runtime_variants(tmp):
             r = subprocess.run([os.path.join(BIN, "finesse-settings"), "json", path] + sets, capture_output=True,
                                text=True)
             check(r.returncode == 0, "runtime study %s '%s': settings refused: %s" % (case, label, r.stderr.strip()))
+    # A prescribed-free-edge FINESSE run reads the truth's result as well as settings:
+    # never shared, and asking for its key before the truth exists prints no error.
+    pfe = os.path.join(tmp, "pfe")
+    os.makedirs(pfe, exist_ok=True)
+    with open(os.path.join(ROOT, "configs", "tc2.ini")) as f:
+        lines = f.readlines()
+    study.set_key(lines, "pipeline", "finesse_chordae", "prescribed-free-edge")
+    with open(os.path.join(pfe, "case.ini"), "w") as f:
+        f.write("".join(lines))
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        key = study.forward_key(ROOT, BIN, run_step.role_sets, pfe, "finesse")
+    check(key is None and err.getvalue() == "", "study: prescribed-free-edge forward key %r, stderr %r"
+          % (key, err.getvalue()))
 
 
 def main():
