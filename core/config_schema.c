@@ -63,6 +63,8 @@ const fin_config_key fin_config_schema[] = {
     /* Synthetic cases (finesse-synth, issue 4): the chordae file it writes, and the
      * dimensions of the three test cases.  Defaults are TC3's (configs/tc3.ini gives
      * the sources); configs/tc1.ini and tc2.ini set their own. */
+    TEXT("case", "systolic_free_edge", "", "Mid-systolic free-edge curve (closed curve), for a prescribed free-edge motion from images (finesse-annulus --free-edge); empty: none."),
+    TEXT("case", "systolic_free_edge_commissures", "", "Commissure points on the mid-systolic free edge (point list); empty: the systolic control points with the numbers of the diastolic control points the free-edge commissures sit on."),
     TEXT("case", "systolic_commissures", "", "Commissure points on the mid-systolic annulus (point list); empty: the systolic control points with the numbers of the diastolic control points the commissures sit on."),
     TEXT("case", "chordae", "chordae.json", "Chordae of a synthetic truth run: free-edge insertion points, the papillary tip of each, rest lengths (JSON written by finesse-synth)."),
     INT("case", "curve_points", "40", "[3,10000]", "Control points per synthetic curve (per arc for tc2)."),

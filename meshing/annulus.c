@@ -2,7 +2,7 @@
  *
  *     finesse-annulus --mesh MESH -o ANNULUS_DISP.vtkhdf [-c CASE.ini] [--set S.K=V]...
  *                     [--diastolic F] [--systolic F] [--commissures F] [--systolic-commissures F]
- *                     [-v] [-q] [-h]
+ *                     [--free-edge] [-v] [-q] [-h]
  *
  * For every node with point array "annulus" = 1 (finesse-loft's tag): project
  * it onto the mid-diastolic annulus curve, take its arc-length position
@@ -12,6 +12,13 @@
  * zero off the annulus).  Reports both perimeters, the annular heights, the
  * largest and median displacement and how far the nodes sat off the diastolic
  * curve, on stdout and in metadata "annulus".
+ *
+ * --free-edge does the same for the free edge (the paper's prescribed free-edge motion,
+ * Section 2.3.3, from a free-edge curve seen at both frames): nodes with "free_edge" = 1
+ * and not on the annulus, mapped from the [case] free_edge curve to systolic_free_edge
+ * between the free_edge_commissures (systolic_free_edge_commissures), written as point
+ * array "displacement", the array finesse-forward and finesse-enforce read with
+ * --free-edge FILE; metadata "free_edge".
  *
  * Files default, when a case config is given (-c), to its [case] annulus,
  * systolic_annulus, commissures and systolic_commissures.  Without systolic commissures, the
@@ -47,15 +54,26 @@ typedef struct annulus_ctrl {
     const char *diastolic, *systolic, *commissures, *systolic_commissures;
     int n_sets;
     const char *sets[MAX_SETS];
-    int verbosity, help;
+    int verbosity, help, free_edge;
 } annulus_ctrl;
+
+/* What the stage maps: the [case] keys of its curves and commissures, the node tag,
+ * the output array and the metadata key. */
+typedef struct curve_role {
+    const char *curve, *systolic, *commissures, *systolic_commissures, *tag, *array, *name;
+} curve_role;
+static const curve_role ANNULUS_ROLE = {"annulus", "systolic_annulus", "commissures", "systolic_commissures",
+                                        "annulus", "annulus_displacement", "annulus"};
+static const curve_role FREE_EDGE_ROLE = {"free_edge", "systolic_free_edge", "free_edge_commissures",
+                                          "systolic_free_edge_commissures", "free_edge", "displacement",
+                                          "free_edge"};
 
 static void usage(FILE *stream)
 {
     fprintf(stream,
             "usage: " PROGRAM " --mesh MESH -o ANNULUS_DISP.vtkhdf [-c CASE.ini] [--set S.K=V]...\n"
             "                       [--diastolic F] [--systolic F] [--commissures F]\n"
-            "                       [--systolic-commissures F] [-v] [-q] [-h]\n"
+            "                       [--systolic-commissures F] [--free-edge] [-v] [-q] [-h]\n"
             "\n"
             "Annular displacement of the mesh's annulus nodes from the mid-diastolic to the\n"
             "mid-systolic annulus curve, by relative arc length between the commissures.\n"
@@ -68,6 +86,10 @@ static void usage(FILE *stream)
             "  --commissures F      commissures on the diastolic annulus  default [case] commissures\n"
             "  --systolic-commissures F  on the systolic annulus          default [case] systolic_commissures,\n"
             "                       else the same control point numbers as on the diastolic curve\n"
+            "  --free-edge          map the free edge instead: nodes tagged \"free_edge\" (not on the\n"
+            "                       annulus), curves [case] free_edge / systolic_free_edge, commissures\n"
+            "                       free_edge_commissures / systolic_free_edge_commissures; output\n"
+            "                       point array \"displacement\" (for finesse-forward --free-edge)\n"
             "  -v, --verbose        more detail    -q, --quiet  errors only    -h, --help  this text\n"
             "Exit status: 0 done, 1 failure, 2 usage.\n");
 }
@@ -91,7 +113,9 @@ static int parse(int argc, char **argv, annulus_ctrl *c)
         else if (!strcmp(a, "--set")) {
             if (fin_cli_value(&cli, &value, " needs a value") && !fin_cli_add_set(c->sets, &c->n_sets, MAX_SETS, value))
                 fin_cli_error(&cli, "too many --set options");
-        } else if (!fin_cli_standard(&cli, a))
+        } else if (!strcmp(a, "--free-edge"))
+            c->free_edge = 1;
+        else if (!fin_cli_standard(&cli, a))
             fin_cli_error(&cli, "unknown argument '%s' (see --help)", a);
     }
     c->help = cli.help;
@@ -131,17 +155,24 @@ static int run(const annulus_ctrl *ctrl)
     const char **ld = NULL, **lunused = NULL, **ls = NULL;
     size_t nd = 0, nu = 0, ns = 0;
     fin_mesh *mesh = NULL;
+    const curve_role *role = ctrl->free_edge ? &FREE_EDGE_ROLE : &ANNULUS_ROLE;
+    const char *what = ctrl->free_edge ? "free edge" : "annulus";
+    char what_d[64], what_s[64];
+    snprintf(what_d, sizeof what_d, "diastolic %s", what);
+    snprintf(what_s, sizeof what_s, "systolic %s", what);
     FIN_TRY(fin_config_load(ctrl->config, ctrl->n_sets, ctrl->sets, &cfg));
     double tolerance = fin_config_real(cfg, "mesh", "curve_tolerance");
-    FIN_TRY(pick(ctrl->diastolic, cfg, ctrl->config != NULL, "annulus", &pd));
-    FIN_TRY(pick(ctrl->systolic, cfg, ctrl->config != NULL, "systolic_annulus", &ps));
-    FIN_TRY(pick(ctrl->commissures, cfg, ctrl->config != NULL, "commissures", &pc));
-    FIN_TRY(pick(ctrl->systolic_commissures, cfg, ctrl->config != NULL, "systolic_commissures", &pcs));
+    FIN_TRY(pick(ctrl->diastolic, cfg, ctrl->config != NULL, role->curve, &pd));
+    FIN_TRY(pick(ctrl->systolic, cfg, ctrl->config != NULL, role->systolic, &ps));
+    FIN_TRY(pick(ctrl->commissures, cfg, ctrl->config != NULL, role->commissures, &pc));
+    FIN_TRY(pick(ctrl->systolic_commissures, cfg, ctrl->config != NULL, role->systolic_commissures, &pcs));
     if (!pd || !ps)
-        FIN_TRY(fin_error(FIN_ERR_USAGE, "need the diastolic and systolic annulus curves (--diastolic, "
-                                         "--systolic or [case] annulus, systolic_annulus)"));
-    FIN_TRY(fin_curve_read(pd, 1, "diastolic annulus", &dia, NULL));
-    FIN_TRY(fin_curve_read(ps, 1, "systolic annulus", &sys, NULL));
+        FIN_TRY(fin_error(FIN_ERR_USAGE, "need the diastolic and systolic %s curves (--diastolic, "
+                                         "--systolic or [case] %s, %s)", what, role->curve, role->systolic));
+    FIN_TRY(fin_curve_read(pd, 1, what_d, &dia, NULL));
+    /* Nodes are projected onto the diastolic curve only; the systolic one is evaluated
+     * at arc lengths, and a closed valve's systolic free edge touches itself. */
+    FIN_TRY(fin_curve_read_checked(ps, 1, !ctrl->free_edge, what_s, &sys, NULL));
     FIN_TRY(fin_curves_check_direction(dia, sys, ps));
     if (pc) {
         FIN_TRY(fin_file_list_add(&list, pc));
@@ -164,7 +195,7 @@ static int run(const annulus_ctrl *ctrl)
         fin_free(l2);
         FIN_TRY(status);
         if (ns != nd)
-            FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: %zu commissures, but %zu on the diastolic annulus", pcs, ns, nd));
+            FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: %zu commissures, but %zu on the %s", pcs, ns, nd, what_d));
         /* match by label when both have them, else by order along the curves */
         FIN_TRY(fin_commissures_order(dia, sd, ld, sys, ss, ls, nd, NULL));
     } else if (nd) {
@@ -198,20 +229,21 @@ static int run(const annulus_ctrl *ctrl)
     fin_annulus_pair pair = {dia, sys, sd, ss, nd};
     FIN_TRY(fin_annulus_pair_check(&pair, ps));
     FIN_TRY(fin_mesh_read(ctrl->mesh, &mesh));
-    const fin_array *tag = fin_mesh_point_array(mesh, "annulus");
-    if (!tag || tag->type != FIN_ARRAY_INT)
-        FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: no int point array \"annulus\" (tag the mesh with finesse-loft)",
-                          ctrl->mesh));
+    const fin_array *tag = fin_mesh_point_array(mesh, role->tag);
+    const fin_array *on_annulus = ctrl->free_edge ? fin_mesh_point_array(mesh, "annulus") : NULL;
+    if (!tag || tag->type != FIN_ARRAY_INT || (on_annulus && on_annulus->type != FIN_ARRAY_INT))
+        FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: no int point array \"%s\" (tag the mesh with finesse-loft)",
+                          ctrl->mesh, role->tag));
     fin_array *u = NULL;
-    FIN_TRY(fin_mesh_add_point_array(mesh, "annulus_displacement", FIN_ARRAY_REAL, 3, &u));
+    FIN_TRY(fin_mesh_add_point_array(mesh, role->array, FIN_ARRAY_REAL, 3, &u));
     mags = fin_malloc((mesh->n_points ? mesh->n_points : 1) * sizeof *mags);
     if (!mags)
         FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
     size_t n_ann = 0;
     double max_off = 0, max_u = 0;
     for (size_t i = 0; i < mesh->n_points; i++) {
-        if (!tag->ints[i])
-            continue;
+        if (!tag->ints[i] || (on_annulus && on_annulus->ints[i]))
+            continue; /* (a free-edge node on the annulus follows the annulus) */
         double off = 0;
         fin_annulus_map_point(&pair, mesh->points + 3 * i, u->reals + 3 * i, &off);
         double m = sqrt(u->reals[3 * i] * u->reals[3 * i] + u->reals[3 * i + 1] * u->reals[3 * i + 1] +
@@ -225,28 +257,31 @@ static int run(const annulus_ctrl *ctrl)
             max_u = m;
     }
     if (n_ann == 0)
-        FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: no node is tagged annulus", ctrl->mesh));
+        FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: no node is tagged %s%s", ctrl->mesh, role->tag,
+                          on_annulus ? " off the annulus" : ""));
     if (max_off > tolerance)
-        fin_warning("annulus nodes lie up to %.3f mm off the diastolic curve (tolerance %.3f mm)", max_off,
+        fin_warning("%s nodes lie up to %.3f mm off the diastolic curve (tolerance %.3f mm)", what, max_off,
                     tolerance);
     qsort(mags, n_ann, sizeof *mags, compare_double);
     double median = n_ann % 2 ? mags[n_ann / 2] : 0.5 * (mags[n_ann / 2 - 1] + mags[n_ann / 2]);
     double Ld = fin_curve_length(dia), Ls = fin_curve_length(sys);
     double hd = fin_curve_height(dia), hs = fin_curve_height(sys);
     fin_info("perimeter: diastolic %.3f mm, systolic %.3f mm (%+.2f %%)", Ld, Ls, 100 * (Ls / Ld - 1));
-    fin_info("annular height: diastolic %.3f mm, systolic %.3f mm", hd, hs);
-    fin_info("displacement of %zu annulus nodes: min %.3f, median %.3f, max %.3f mm (nodes up to %.3f mm "
-             "off the diastolic curve)", n_ann, mags[0], median, max_u, max_off);
+    fin_info("%s height: diastolic %.3f mm, systolic %.3f mm", what, hd, hs);
+    fin_info("displacement of %zu %s nodes: min %.3f, median %.3f, max %.3f mm (nodes up to %.3f mm "
+             "off the diastolic curve)", n_ann, what, mags[0], median, max_u, max_off);
+    char nodes_key[40];
+    snprintf(nodes_key, sizeof nodes_key, "%s_nodes", role->name);
     json_t *info = json_pack("{s:s, s:s, s:s, s:I, s:f, s:f, s:f, s:f, s:I, s:f, s:f, s:f, s:f, s:f}",
                              "program", PROGRAM, "diastolic", pd, "systolic", ps, "commissures",
                              (json_int_t)nd, "perimeter_diastolic_mm", Ld, "perimeter_systolic_mm", Ls,
-                             "height_diastolic_mm", hd, "height_systolic_mm", hs, "annulus_nodes",
+                             "height_diastolic_mm", hd, "height_systolic_mm", hs, nodes_key,
                              (json_int_t)n_ann, "min_displacement_mm", mags[0],
                              "median_displacement_mm", median, "max_displacement_mm", max_u,
                              "max_off_curve_mm", max_off, "wall_time_s", fin_wall_seconds() - start);
     if (!info)
         FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory for metadata"));
-    FIN_TRY(fin_mesh_set_metadata(mesh, "annulus", info));
+    FIN_TRY(fin_mesh_set_metadata(mesh, role->name, info));
     FIN_TRY(fin_mesh_write(mesh, ctrl->output, FIN_SPACE_LPS));
     fin_info("wrote %s", ctrl->output);
 cleanup:

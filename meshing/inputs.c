@@ -68,6 +68,12 @@ int fin_config_file_list(const fin_config *config, const char *section, const ch
 int fin_curve_read(const char *path, int need_closed, const char *what, fin_curve **out,
                    int *closed_out)
 {
+    return fin_curve_read_checked(path, need_closed, 1, what, out, closed_out);
+}
+
+int fin_curve_read_checked(const char *path, int need_closed, int check_simple, const char *what,
+                           fin_curve **out, int *closed_out)
+{
     int status = FIN_OK;
     fin_markup *markup = NULL;
     *out = NULL;
@@ -83,7 +89,8 @@ int fin_curve_read(const char *path, int need_closed, const char *what, fin_curv
         FIN_TRY(fin_error(FIN_ERR_INPUT, "%s: the %s is a ClosedCurve; an open Curve is needed here",
                           path, what));
     FIN_TRY(fin_curve_create(markup->points, markup->n_points, closed, path, out));
-    FIN_TRY(fin_curve_check_simple(*out, path));
+    if (check_simple)
+        FIN_TRY(fin_curve_check_simple(*out, path));
     if (closed_out)
         *closed_out = closed;
 cleanup:

@@ -38,6 +38,13 @@ int fin_config_file_list(const fin_config *config, const char *section, const ch
  */
 int fin_curve_read(const char *path, int need_closed, const char *what, fin_curve **out,
                    int *closed_out);
+/**
+ * The same with the self-crossing check only when @p check_simple: a closed
+ * valve's systolic free edge folds onto itself where the leaflets meet, and only
+ * curves that nodes are projected onto need to be simple.
+ */
+int fin_curve_read_checked(const char *path, int need_closed, int check_simple, const char *what,
+                           fin_curve **out, int *closed_out);
 
 /** Commissure points read from point-list files. */
 typedef struct fin_point_pool {

@@ -1,7 +1,7 @@
 /* target.c: finesse-target, a triangulated target surface from a forward (truth) run.
  *
  *     finesse-target FORWARD -o TARGET [--remesh] [--noise SIGMA_MM] [--seed N]
- *                    [--remove TAG[,TAG...]] [-v] [-q] [-h]
+ *                    [--remove TAG[,TAG...]] [--free-edge F --free-edge-curve OUT] [-v] [-q] [-h]
  *
  * FORWARD: a result with points and point array "displacement" (any format
  * fin_mesh_read reads).  TARGET: .vtk, .stl or .vtkhdf (by extension), the
@@ -10,7 +10,10 @@
  * meshing/target_surface.h), --noise adds Gaussian noise along the vertex
  * normals (seeded), --remove leaves out the cells of the named 0/1 cell
  * arrays (e.g. commissure, to mimic a segmentation that misses the
- * commissures).  Settings, counts, the smallest distance of a target vertex
+ * commissures).  --free-edge-curve writes the systolic free-edge curve as an image
+ * would show it: the control points of the diastolic free-edge curve F carried
+ * with the forward's motion along the mesh's free edge (target_surface.h), for
+ * finesse-annulus --free-edge.  Settings, counts, the smallest distance of a target vertex
  * to an FE node and the wall time go to metadata "target" (kept in .vtkhdf).
  *
  * Exit status: 0 done, 1 failure, 2 usage.
@@ -33,7 +36,7 @@
 #define PROGRAM "finesse-target"
 
 typedef struct target_ctrl {
-    const char *input, *output;
+    const char *input, *output, *free_edge, *free_edge_curve;
     fin_target_settings settings;
     char remove_text[256];
     int verbosity, help;
@@ -43,7 +46,8 @@ static void usage(FILE *stream)
 {
     fprintf(stream,
             "usage: " PROGRAM " FORWARD -o TARGET [--remesh] [--noise SIGMA_MM] [--seed N]\n"
-            "                      [--remove TAG[,TAG...]] [-v] [-q] [-h]\n"
+            "                      [--remove TAG[,TAG...]] [--free-edge F --free-edge-curve OUT]\n"
+            "                      [-v] [-q] [-h]\n"
             "\n"
             "Write the deformed mid-surface of a forward result as a triangulated target.\n"
             "  FORWARD           result with point array \"displacement\" (.vtkhdf .vtk .vtp ...)\n"
@@ -52,6 +56,9 @@ static void usage(FILE *stream)
             "  --noise SIGMA     Gaussian noise along the normals, standard deviation in mm (default 0)\n"
             "  --seed N          noise seed (default 1)\n"
             "  --remove TAGS     leave out cells tagged in these cell arrays (commissure,coaptation,...)\n"
+            "  --free-edge F     the diastolic free-edge curve (Slicer markups) the forward's mesh was lofted from\n"
+            "  --free-edge-curve OUT  write its control points carried with the forward's motion (the\n"
+            "                    systolic free edge, for finesse-annulus --free-edge)\n"
             "  -v, --verbose     more detail    -q, --quiet  errors only    -h, --help  this text\n"
             "Exit status: 0 done, 1 failure, 2 usage.\n");
 }
@@ -65,6 +72,10 @@ static int parse(int argc, char **argv, target_ctrl *c)
     for (const char *a; (a = fin_cli_next(&cli));) {
         if (!strcmp(a, "-o"))
             fin_cli_value(&cli, &c->output, " needs a value");
+        else if (!strcmp(a, "--free-edge"))
+            fin_cli_value(&cli, &c->free_edge, " needs a value");
+        else if (!strcmp(a, "--free-edge-curve"))
+            fin_cli_value(&cli, &c->free_edge_curve, " needs a value");
         else if (!strcmp(a, "--remesh"))
             c->settings.remesh = 1;
         else if (!strcmp(a, "--noise")) {
@@ -112,6 +123,8 @@ static int parse(int argc, char **argv, target_ctrl *c)
     c->verbosity = cli.verbosity;
     if (!c->help && (!c->input || !c->output))
         fin_cli_error(&cli, "need FORWARD and -o TARGET");
+    if (!c->help && !c->free_edge != !c->free_edge_curve)
+        fin_cli_error(&cli, "--free-edge and --free-edge-curve go together");
     return fin_cli_status(&cli);
 }
 
@@ -120,9 +133,17 @@ static int run(const target_ctrl *ctrl)
     int status = FIN_OK;
     double start = fin_wall_seconds();
     fin_mesh *forward = NULL, *target = NULL;
+    fin_markup *dia = NULL, *sys = NULL;
     FIN_TRY(fin_mesh_read(ctrl->input, &forward));
-    double min_distance = 0;
+    double min_distance = 0, curve_off = 0;
     FIN_TRY(fin_target_build(forward, &ctrl->settings, &target, &min_distance));
+    if (ctrl->free_edge) { /* computed before anything is written */
+        FIN_TRY(fin_markup_read(ctrl->free_edge, 0, &dia));
+        FIN_TRY(fin_target_carry_curve(forward, dia, ctrl->input, &sys, &curve_off));
+        if (curve_off > 0.5)
+            fin_warning("%s: control points up to %.3f mm from the mesh's free edge (was the mesh lofted from it?)",
+                        ctrl->free_edge, curve_off);
+    }
     json_t *removed = json_array();
     for (size_t r = 0; r < ctrl->settings.n_remove; r++)
         json_array_append_new(removed, json_string(ctrl->settings.remove[r]));
@@ -138,9 +159,16 @@ static int run(const target_ctrl *ctrl)
     FIN_TRY(fin_mesh_write(target, ctrl->output, FIN_SPACE_LPS));
     fin_info("wrote %s: %zu points, %zu triangles%s; nearest FE node %.4f mm away", ctrl->output,
              target->n_points, target->n_cells, ctrl->settings.remesh ? " (re-meshed)" : "", min_distance);
+    if (sys) {
+        FIN_TRY(fin_markup_write(sys, ctrl->free_edge_curve));
+        fin_info("wrote %s: %zu control points carried (up to %.4f mm off the free edge)", ctrl->free_edge_curve,
+                 sys->n_points, curve_off);
+    }
 cleanup:
     fin_mesh_destroy(&forward);
     fin_mesh_destroy(&target);
+    fin_markup_destroy(&dia);
+    fin_markup_destroy(&sys);
     return status;
 }
 

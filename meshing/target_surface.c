@@ -301,3 +301,58 @@ cleanup:
     fin_free(source);
     return status;
 }
+
+int fin_target_carry_curve(const fin_mesh *forward, const fin_markup *curve, const char *where, fin_markup **out,
+                           double *max_off)
+{
+    *out = NULL;
+    const fin_array *u = fin_mesh_point_array(forward, "displacement");
+    const fin_array *fe = fin_mesh_point_array(forward, "free_edge");
+    if (!u || u->components != 3 || u->type != FIN_ARRAY_REAL)
+        return fin_error(FIN_ERR_INPUT, "%s: no 3-component point array \"displacement\" to carry the curve with", where);
+    if (!fe || fe->type != FIN_ARRAY_INT)
+        return fin_error(FIN_ERR_INPUT, "%s: no int point array \"free_edge\" (a finesse-loft mesh's tag)", where);
+    double *moved = fin_malloc((curve->n_points ? curve->n_points : 1) * 3 * sizeof *moved);
+    if (!moved)
+        return fin_error(FIN_ERR_MEMORY, "out of memory");
+    double worst = 0;
+    int status = FIN_OK;
+    for (size_t j = 0; j < curve->n_points; j++) {
+        const double *p = curve->points + 3 * j;
+        double best = HUGE_VAL;
+        for (size_t c = 0; c < forward->n_cells; c++) {
+            int64_t o = forward->offsets[c], n = forward->offsets[c + 1] - o;
+            for (int64_t k = 0; k < n; k++) {
+                int64_t a = forward->connectivity[o + k], b = forward->connectivity[o + (k + 1) % n];
+                if (!fe->ints[a] || !fe->ints[b])
+                    continue;
+                const double *xa = forward->points + 3 * a, *xb = forward->points + 3 * b;
+                double e[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
+                double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+                double t = ee > 0 ? ((p[0] - xa[0]) * e[0] + (p[1] - xa[1]) * e[1] + (p[2] - xa[2]) * e[2]) / ee : 0;
+                t = t < 0 ? 0 : t > 1 ? 1 : t;
+                double q[3] = {xa[0] + t * e[0] - p[0], xa[1] + t * e[1] - p[1], xa[2] + t * e[2] - p[2]};
+                double d = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+                if (d < best) {
+                    best = d;
+                    for (int i = 0; i < 3; i++)
+                        moved[3 * j + i] = p[i] + (1 - t) * u->reals[3 * a + i] + t * u->reals[3 * b + i];
+                }
+            }
+        }
+        if (!isfinite(best)) {
+            status = fin_error(FIN_ERR_INPUT, "%s: no mesh edge with both nodes on the free edge to carry the curve on",
+                               where);
+            break;
+        }
+        if (best > worst)
+            worst = best;
+    }
+    if (status == FIN_OK)
+        status = fin_markup_create(curve->type, curve->name, curve->n_points, moved,
+                                   (const char *const *)curve->labels, out);
+    fin_free(moved);
+    if (max_off)
+        *max_off = worst;
+    return status;
+}

@@ -20,11 +20,21 @@
  * Noise: each vertex moves by sigma * N(0,1) along its area-weighted vertex
  * normal (GSL mt19937 seeded with the given seed: the same seed gives the same surface).
  *
+ * Carried curve (fin_target_carry_curve): the systolic free-edge curve an image
+ * would show, for a prescribed free edge from curves (finesse-annulus --free-edge):
+ * each control point of the diastolic free-edge curve is projected onto the
+ * nearest mesh edge whose two nodes are tagged free_edge (reference frame) and
+ * moved with the linear interpolation of their displacements.  Only the curve's
+ * shape and its commissures (control points it shares with the diastolic curve)
+ * are used downstream, not where each control point came from: finesse-annulus
+ * maps nodes by relative arc length between the commissures.
+ *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #ifndef FIN_TARGET_SURFACE_H
 #define FIN_TARGET_SURFACE_H
 
+#include "markups.h"
 #include "mesh.h"
 
 enum { FIN_TARGET_MAX_REMOVE = 8 };
@@ -44,5 +54,15 @@ typedef struct fin_target_settings {
  */
 int fin_target_build(const fin_mesh *forward, const fin_target_settings *settings, fin_mesh **out,
                      double *min_node_distance);
+
+/**
+ * Carry @p curve (control points on the reference free edge) with @p forward's
+ * point array "displacement" (see above) into a new markup of the same type.
+ * @p where (the forward's file name) starts the error messages.  @p max_off (may be NULL) gets the largest distance of a control point from the
+ * free-edge edges, mm.  Errors: no int point array free_edge, no edge with both
+ * nodes on the free edge, no displacement.
+ */
+int fin_target_carry_curve(const fin_mesh *forward, const fin_markup *curve, const char *where, fin_markup **out,
+                           double *max_off);
 
 #endif /* FIN_TARGET_SURFACE_H */

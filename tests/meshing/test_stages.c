@@ -233,6 +233,149 @@ static void test_annulus_similarity_files(void)
     fin_mesh_destroy(&mesh);
 }
 
+/* finesse-annulus --free-edge: the same similarity applied to TC3's free-edge curve
+ * is reproduced at every free-edge node off the annulus to 1e-9 mm (same reason as
+ * above), in the point array "displacement" that finesse-forward --free-edge reads;
+ * zero elsewhere.  Without a systolic free edge it refuses, naming the keys, and
+ * writes nothing. */
+static void test_free_edge_similarity_files(void)
+{
+    char dir[600], path[800], disp[800];
+    snprintf(dir, sizeof dir, "%s/tc3fe", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
+    snprintf(disp, sizeof disp, "%s/fe-disp.vtkhdf", dir);
+    int rc = test_run(out, sizeof out, "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf -o %s",
+                      test_bin_dir(), dir, dir, disp);
+    TEST_CHECK(rc == 2 && strstr(out, "systolic_free_edge") && !test_file_exists(disp),
+               "no systolic free edge: exit %d, %s", rc, out);
+    fin_markup *m = NULL;
+    snprintf(path, sizeof path, "%s/free_edge.mrk.json", dir);
+    TEST_OK(fin_markup_read(path, 0, &m));
+    for (size_t i = 0; i < m->n_points; i++) {
+        double y[3];
+        similarity(m->points + 3 * i, y);
+        memcpy(m->points + 3 * i, y, sizeof y);
+    }
+    snprintf(path, sizeof path, "%s/free_edge_systole.mrk.json", dir);
+    TEST_OK(fin_markup_write(m, path));
+    fin_markup_destroy(&m);
+    rc = test_run(out, sizeof out,
+                  "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf --set case.systolic_free_edge=%s -o %s",
+                  test_bin_dir(), dir, dir, path, disp);
+    TEST_CHECK(rc == 0, "free-edge exit %d: %s", rc, out);
+    TEST_CHECK(strstr(out, "free edge nodes") != NULL, "report: %s", out);
+    fin_mesh *mesh = NULL;
+    TEST_OK(fin_mesh_read(disp, &mesh));
+    const fin_array *u = fin_mesh_point_array(mesh, "displacement"), *fe = fin_mesh_point_array(mesh, "free_edge"),
+                    *ann = fin_mesh_point_array(mesh, "annulus");
+    TEST_CHECK(u && u->components == 3 && fe && ann, "displacement array");
+    if (!u || !fe || !ann) {
+        fin_mesh_destroy(&mesh);
+        return;
+    }
+    double worst = 0;
+    size_t mapped = 0;
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        int on = fe->ints[i] && !ann->ints[i];
+        double y[3];
+        similarity(mesh->points + 3 * i, y);
+        mapped += on;
+        for (int k = 0; k < 3; k++) {
+            double e = on ? fabs(mesh->points[3 * i + k] + u->reals[3 * i + k] - y[k]) : fabs(u->reals[3 * i + k]);
+            if (e > worst)
+                worst = e;
+        }
+    }
+    TEST_CHECK(mapped > 10, "%zu free-edge nodes mapped", mapped);
+    TEST_CHECK(worst < 1e-9, "similarity reproduced to %.3g mm (bound 1e-9 mm), zero off the free edge", worst);
+    json_t *info = json_object_get(mesh->metadata, "free_edge");
+    TEST_CHECK(json_integer_value(json_object_get(info, "free_edge_nodes")) == (json_int_t)mapped,
+               "metadata free_edge_nodes");
+    fin_mesh_destroy(&mesh);
+}
+
+/* finesse-target --free-edge-curve: the diastolic free-edge curve carried with a
+ * forward's motion along the mesh's free-edge edges.  A translation is carried
+ * exactly (1e-12 mm: the interpolated displacement is the constant); a similarity
+ * y = M X + c within |M - I| d of the exact image, d the control point's distance
+ * from the free-edge chords (reported; q - p of the projection), with |M - I| <=
+ * 1.05 (0.3 + 0.2) + 0.05 = 0.575 for the rotations and scale of similarity(). */
+static void carry_case(const char *dir, int translate_only, double *worst, double *max_off, size_t *n, int *ok)
+{
+    char path[800], fwd[800], curve[800];
+    *ok = 0;
+    fin_mesh *mesh = NULL;
+    snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
+    TEST_OK(fin_mesh_read(path, &mesh));
+    fin_array *u = NULL;
+    TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        double y[3], *x = mesh->points + 3 * i;
+        if (translate_only)
+            y[0] = x[0] + 0.7, y[1] = x[1] - 1.1, y[2] = x[2] + 2.3;
+        else
+            similarity(x, y);
+        for (int k = 0; k < 3; k++)
+            u->reals[3 * i + k] = y[k] - x[k];
+    }
+    snprintf(fwd, sizeof fwd, "%s/moved-%d.vtkhdf", dir, translate_only);
+    TEST_OK(fin_mesh_write(mesh, fwd, FIN_SPACE_LPS));
+    fin_mesh_destroy(&mesh);
+    snprintf(curve, sizeof curve, "%s/carried-%d.mrk.json", dir, translate_only);
+    int rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/t-%d.vtk --free-edge %s/free_edge.mrk.json "
+                      "--free-edge-curve %s", test_bin_dir(), fwd, dir, translate_only, dir, curve);
+    TEST_CHECK(rc == 0, "carry exit %d: %s", rc, out);
+    const char *off = strstr(out, "mm off the free edge");
+    const char *up = strstr(out, "up to ");
+    *max_off = up && off ? atof(up + 6) : HUGE_VAL;
+    fin_markup *dia = NULL, *sys = NULL;
+    snprintf(path, sizeof path, "%s/free_edge.mrk.json", dir);
+    TEST_OK(fin_markup_read(path, 0, &dia));
+    if (fin_markup_read(curve, 0, &sys) != FIN_OK || sys->n_points != dia->n_points || sys->type != dia->type) {
+        TEST_CHECK(0, "carried curve %s unreadable or of another size/type", curve);
+        fin_markup_destroy(&dia);
+        fin_markup_destroy(&sys);
+        return;
+    }
+    *worst = 0;
+    *n = dia->n_points;
+    for (size_t j = 0; j < dia->n_points; j++) {
+        double y[3], *x = dia->points + 3 * j;
+        if (translate_only)
+            y[0] = x[0] + 0.7, y[1] = x[1] - 1.1, y[2] = x[2] + 2.3;
+        else
+            similarity(x, y);
+        double e = sqrt(pow(sys->points[3 * j] - y[0], 2) + pow(sys->points[3 * j + 1] - y[1], 2) +
+                        pow(sys->points[3 * j + 2] - y[2], 2));
+        if (e > *worst)
+            *worst = e;
+    }
+    fin_markup_destroy(&dia);
+    fin_markup_destroy(&sys);
+    *ok = 1;
+}
+
+static void test_target_free_edge_curve(void)
+{
+    char dir[600];
+    snprintf(dir, sizeof dir, "%s/tc3carry", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
+    double worst = 0, max_off = 0;
+    size_t n = 0;
+    int ok = 0;
+    carry_case(dir, 1, &worst, &max_off, &n, &ok);
+    if (ok)
+        TEST_CHECK(n >= 3 && worst < 1e-12, "translation carried to %.3g mm (bound 1e-12) over %zu points", worst, n);
+    carry_case(dir, 0, &worst, &max_off, &n, &ok);
+    if (ok)
+        TEST_CHECK(max_off < 0.5 && worst <= 0.575 * max_off + 1e-12,
+                   "similarity carried to %.3g mm, bound 0.575 x %.3g mm off the chords", worst, max_off);
+    /* refused: the option alone, and a mesh without free-edge tags */
+    int rc = test_run(out, sizeof out, "%s/finesse-target %s/mesh.vtkhdf -o %s/x.vtk --free-edge-curve %s/x.mrk.json",
+                      test_bin_dir(), dir, dir, dir);
+    TEST_CHECK(rc == 2 && strstr(out, "go together"), "option alone: exit %d, %s", rc, out);
+}
+
 /* finesse-target: re-meshed, noisy, with regions removed. */
 static void test_target(void)
 {
@@ -415,4 +558,5 @@ static void test_medial_and_refusal(void)
 
 
 TEST_MAIN(TEST(test_cases_end_to_end), TEST(test_medial_and_refusal), TEST(test_loft_bad_inputs), TEST(test_import_vtk),
-          TEST(test_annulus_similarity_files), TEST(test_target))
+          TEST(test_annulus_similarity_files), TEST(test_free_edge_similarity_files), TEST(test_target_free_edge_curve),
+          TEST(test_target))
