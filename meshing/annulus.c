@@ -14,7 +14,7 @@
  * curve, on stdout and in metadata "annulus".
  *
  * --free-edge does the same for the free edge (the paper's prescribed free-edge motion,
- * Section 2.3.3, from a free-edge curve seen at both frames): nodes with "free_edge" = 1
+ * Section 3.1.3, from a free-edge curve seen at both frames): nodes with "free_edge" = 1
  * and not on the annulus, mapped from the [case] free_edge curve to systolic_free_edge
  * between the free_edge_commissures (systolic_free_edge_commissures), written as point
  * array "displacement", the array finesse-forward and finesse-enforce read with
