@@ -185,6 +185,22 @@ static void similarity(const double *x, double *y)
     y[0] = similarity_scale * b[0] + 0.7, y[1] = similarity_scale * b[1] - 1.1, y[2] = similarity_scale * b[2] + 2.3;
 }
 
+/* Write the markup of @p src moved by similarity() to @p dst; 0 on success. */
+static int write_similar_markup(const char *src, const char *dst)
+{
+    fin_markup *m = NULL;
+    if (fin_markup_read(src, 0, &m) != FIN_OK)
+        return 1;
+    for (size_t i = 0; i < m->n_points; i++) {
+        double y[3];
+        similarity(m->points + 3 * i, y);
+        memcpy(m->points + 3 * i, y, sizeof y);
+    }
+    int rc = fin_markup_write(m, dst) != FIN_OK;
+    fin_markup_destroy(&m);
+    return rc;
+}
+
 /* finesse-annulus reproduces a rigid motion + uniform scaling of the annulus at
  * every annulus node to 1e-9 mm: the whole construction is similarity
  * equivariant (curve.h), so only Newton tolerances (1e-14 relative) and
@@ -194,17 +210,10 @@ static void test_annulus_similarity_files(void)
     char dir[600], path[800];
     snprintf(dir, sizeof dir, "%s/tc3", test_tmp_dir());
     TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
-    fin_markup *m = NULL;
-    snprintf(path, sizeof path, "%s/annulus.mrk.json", dir);
-    TEST_OK(fin_markup_read(path, 0, &m));
-    for (size_t i = 0; i < m->n_points; i++) {
-        double y[3];
-        similarity(m->points + 3 * i, y);
-        memcpy(m->points + 3 * i, y, sizeof y);
-    }
+    char src[800];
+    snprintf(src, sizeof src, "%s/annulus.mrk.json", dir);
     snprintf(path, sizeof path, "%s/systolic.mrk.json", dir);
-    TEST_OK(fin_markup_write(m, path));
-    fin_markup_destroy(&m);
+    TEST_CHECK(write_similar_markup(src, path) == 0, "moved annulus %s", path);
     int rc = test_run(out, sizeof out, "%s/finesse-annulus -c %s/case.ini --mesh %s/mesh.vtkhdf --systolic %s -o %s/disp.vtkhdf",
                       test_bin_dir(), dir, dir, path, dir);
     TEST_CHECK(rc == 0, "annulus exit %d: %s", rc, out);
@@ -248,17 +257,10 @@ static void test_free_edge_similarity_files(void)
                       test_bin_dir(), dir, dir, disp);
     TEST_CHECK(rc == 2 && strstr(out, "systolic_free_edge") && !test_file_exists(disp),
                "no systolic free edge: exit %d, %s", rc, out);
-    fin_markup *m = NULL;
-    snprintf(path, sizeof path, "%s/free_edge.mrk.json", dir);
-    TEST_OK(fin_markup_read(path, 0, &m));
-    for (size_t i = 0; i < m->n_points; i++) {
-        double y[3];
-        similarity(m->points + 3 * i, y);
-        memcpy(m->points + 3 * i, y, sizeof y);
-    }
+    char src[800];
+    snprintf(src, sizeof src, "%s/free_edge.mrk.json", dir);
     snprintf(path, sizeof path, "%s/free_edge_systole.mrk.json", dir);
-    TEST_OK(fin_markup_write(m, path));
-    fin_markup_destroy(&m);
+    TEST_CHECK(write_similar_markup(src, path) == 0, "moved free edge %s", path);
     rc = test_run(out, sizeof out,
                   "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf --set case.systolic_free_edge=%s -o %s",
                   test_bin_dir(), dir, dir, path, disp);
