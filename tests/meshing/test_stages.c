@@ -302,6 +302,15 @@ static void test_free_edge_similarity_files(void)
  * y = M X + c within |M - I| d of the exact image, d the control point's distance
  * from the free-edge chords (reported; q - p of the projection), with |M - I| <=
  * 1.05 (0.3 + 0.2) + 0.05 = 0.575 for the rotations and scale of similarity(). */
+/* The motion the carry test applies: a translation, or similarity(). */
+static void carry_motion(int translate_only, const double *x, double *y)
+{
+    if (translate_only)
+        y[0] = x[0] + 0.7, y[1] = x[1] - 1.1, y[2] = x[2] + 2.3;
+    else
+        similarity(x, y);
+}
+
 static void carry_case(const char *dir, int translate_only, double *worst, double *max_off, size_t *n, int *ok)
 {
     char path[800], fwd[800], curve[800];
@@ -313,10 +322,7 @@ static void carry_case(const char *dir, int translate_only, double *worst, doubl
     TEST_OK(fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u));
     for (size_t i = 0; i < mesh->n_points; i++) {
         double y[3], *x = mesh->points + 3 * i;
-        if (translate_only)
-            y[0] = x[0] + 0.7, y[1] = x[1] - 1.1, y[2] = x[2] + 2.3;
-        else
-            similarity(x, y);
+        carry_motion(translate_only, x, y);
         for (int k = 0; k < 3; k++)
             u->reals[3 * i + k] = y[k] - x[k];
     }
@@ -343,10 +349,7 @@ static void carry_case(const char *dir, int translate_only, double *worst, doubl
     *n = dia->n_points;
     for (size_t j = 0; j < dia->n_points; j++) {
         double y[3], *x = dia->points + 3 * j;
-        if (translate_only)
-            y[0] = x[0] + 0.7, y[1] = x[1] - 1.1, y[2] = x[2] + 2.3;
-        else
-            similarity(x, y);
+        carry_motion(translate_only, x, y);
         double e = sqrt(pow(sys->points[3 * j] - y[0], 2) + pow(sys->points[3 * j + 1] - y[1], 2) +
                         pow(sys->points[3 * j + 2] - y[2], 2));
         if (e > *worst)
