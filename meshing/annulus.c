@@ -57,16 +57,16 @@ typedef struct annulus_ctrl {
     int verbosity, help, free_edge;
 } annulus_ctrl;
 
-/* What the stage maps: the [case] keys of its curves and commissures, the node tag,
- * the output array and the metadata key. */
+/* What the stage maps: the [case] keys of its curves and commissures, the node tag
+ * (also the metadata key), the output array and the name in messages. */
 typedef struct curve_role {
-    const char *curve, *systolic, *commissures, *systolic_commissures, *tag, *array, *name;
+    const char *curve, *systolic, *commissures, *systolic_commissures, *tag, *array, *what;
 } curve_role;
 static const curve_role ANNULUS_ROLE = {"annulus", "systolic_annulus", "commissures", "systolic_commissures",
                                         "annulus", "annulus_displacement", "annulus"};
 static const curve_role FREE_EDGE_ROLE = {"free_edge", "systolic_free_edge", "free_edge_commissures",
                                           "systolic_free_edge_commissures", "free_edge", "displacement",
-                                          "free_edge"};
+                                          "free edge"};
 
 static void usage(FILE *stream)
 {
@@ -156,7 +156,7 @@ static int run(const annulus_ctrl *ctrl)
     size_t nd = 0, nu = 0, ns = 0;
     fin_mesh *mesh = NULL;
     const curve_role *role = ctrl->free_edge ? &FREE_EDGE_ROLE : &ANNULUS_ROLE;
-    const char *what = ctrl->free_edge ? "free edge" : "annulus";
+    const char *what = role->what;
     char what_d[64], what_s[64];
     snprintf(what_d, sizeof what_d, "diastolic %s", what);
     snprintf(what_s, sizeof what_s, "systolic %s", what);
@@ -271,7 +271,7 @@ static int run(const annulus_ctrl *ctrl)
     fin_info("displacement of %zu %s nodes: min %.3f, median %.3f, max %.3f mm (nodes up to %.3f mm "
              "off the diastolic curve)", n_ann, what, mags[0], median, max_u, max_off);
     char nodes_key[40];
-    snprintf(nodes_key, sizeof nodes_key, "%s_nodes", role->name);
+    snprintf(nodes_key, sizeof nodes_key, "%s_nodes", role->tag);
     json_t *info = json_pack("{s:s, s:s, s:s, s:I, s:f, s:f, s:f, s:f, s:I, s:f, s:f, s:f, s:f, s:f}",
                              "program", PROGRAM, "diastolic", pd, "systolic", ps, "commissures",
                              (json_int_t)nd, "perimeter_diastolic_mm", Ld, "perimeter_systolic_mm", Ls,
@@ -281,7 +281,7 @@ static int run(const annulus_ctrl *ctrl)
                              "max_off_curve_mm", max_off, "wall_time_s", fin_wall_seconds() - start);
     if (!info)
         FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory for metadata"));
-    FIN_TRY(fin_mesh_set_metadata(mesh, role->name, info));
+    FIN_TRY(fin_mesh_set_metadata(mesh, role->tag, info));
     FIN_TRY(fin_mesh_write(mesh, ctrl->output, FIN_SPACE_LPS));
     fin_info("wrote %s", ctrl->output);
 cleanup:

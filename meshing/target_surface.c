@@ -5,6 +5,7 @@
 #include "target_surface.h"
 
 #include "bvh.h"
+#include "geom.h"
 #include "log.h"
 #include "quality.h"
 
@@ -328,11 +329,11 @@ int fin_target_carry_curve(const fin_mesh *forward, const fin_markup *curve, con
                     continue;
                 const double *xa = forward->points + 3 * a, *xb = forward->points + 3 * b;
                 double e[3] = {xb[0] - xa[0], xb[1] - xa[1], xb[2] - xa[2]};
-                double ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-                double t = ee > 0 ? ((p[0] - xa[0]) * e[0] + (p[1] - xa[1]) * e[1] + (p[2] - xa[2]) * e[2]) / ee : 0;
-                t = t < 0 ? 0 : t > 1 ? 1 : t;
-                double q[3] = {xa[0] + t * e[0] - p[0], xa[1] + t * e[1] - p[1], xa[2] + t * e[2] - p[2]};
-                double d = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+                double r[3] = {p[0] - xa[0], p[1] - xa[1], p[2] - xa[2]};
+                double ee = fin_geom_dot(e, e), t = ee > 0 ? fin_geom_dot(r, e) / ee : 0;
+                t = t < 0 ? 0 : t > 1 ? 1 : t; /* the closest point of the segment */
+                double q[3] = {xa[0] + t * e[0], xa[1] + t * e[1], xa[2] + t * e[2]};
+                double d = sqrt(fin_geom_distance2(q, p));
                 if (d < best) {
                     best = d;
                     for (int i = 0; i < 3; i++)
