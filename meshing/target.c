@@ -1,7 +1,8 @@
 /* target.c: finesse-target, a triangulated target surface from a forward (truth) run.
  *
  *     finesse-target FORWARD -o TARGET [--remesh] [--noise SIGMA_MM] [--seed N]
- *                    [--remove TAG[,TAG...]] [--free-edge F --free-edge-curve OUT] [-v] [-q] [-h]
+ *                    [--remove TAG[,TAG...]] [--free-edge F --free-edge-curve OUT [--dense]
+ *                    [--commissures C --systolic-commissures OUT]] [-v] [-q] [-h]
  *
  * FORWARD: a result with points and point array "displacement" (any format
  * fin_mesh_read reads).  TARGET: .vtk, .stl or .vtkhdf (by extension), the
@@ -13,7 +14,10 @@
  * commissures).  --free-edge-curve writes the systolic free-edge curve as an image
  * would show it: the control points of the diastolic free-edge curve F carried
  * with the forward's motion along the mesh's free edge (target_surface.h), for
- * finesse-annulus --free-edge.  Settings, counts, the smallest distance of a target vertex
+ * finesse-annulus --free-edge; with --dense its points are the mesh's free-edge nodes
+ * along it instead (an image at the mesh's resolution, which sees the closed edge's
+ * folds), and
+ * --systolic-commissures carries the commissure points C the same way.  Settings, counts, the smallest distance of a target vertex
  * to an FE node and the wall time go to metadata "target" (kept in .vtkhdf).
  *
  * Exit status: 0 done, 1 failure, 2 usage.
@@ -36,18 +40,18 @@
 #define PROGRAM "finesse-target"
 
 typedef struct target_ctrl {
-    const char *input, *output, *free_edge, *free_edge_curve;
+    const char *input, *output, *free_edge, *free_edge_curve, *commissures, *systolic_commissures;
     fin_target_settings settings;
     char remove_text[256];
-    int verbosity, help;
+    int verbosity, help, dense;
 } target_ctrl;
 
 static void usage(FILE *stream)
 {
     fprintf(stream,
             "usage: " PROGRAM " FORWARD -o TARGET [--remesh] [--noise SIGMA_MM] [--seed N]\n"
-            "                      [--remove TAG[,TAG...]] [--free-edge F --free-edge-curve OUT]\n"
-            "                      [-v] [-q] [-h]\n"
+            "                      [--remove TAG[,TAG...]] [--free-edge F --free-edge-curve OUT [--dense]\n"
+            "                      [--commissures C --systolic-commissures OUT]] [-v] [-q] [-h]\n"
             "\n"
             "Write the deformed mid-surface of a forward result as a triangulated target.\n"
             "  FORWARD           result with point array \"displacement\" (.vtkhdf .vtk .vtp ...)\n"
@@ -59,6 +63,9 @@ static void usage(FILE *stream)
             "  --free-edge F     the diastolic free-edge curve (Slicer markups) the forward's mesh was lofted from\n"
             "  --free-edge-curve OUT  write its control points carried with the forward's motion (the\n"
             "                    systolic free edge, for finesse-annulus --free-edge)\n"
+            "  --dense           ... at the mesh's free-edge nodes along F instead of F's control points\n"
+            "  --commissures C   the commissure points (point list) on F; with\n"
+            "  --systolic-commissures OUT  write them carried the same way\n"
             "  -v, --verbose     more detail    -q, --quiet  errors only    -h, --help  this text\n"
             "Exit status: 0 done, 1 failure, 2 usage.\n");
 }
@@ -76,6 +83,12 @@ static int parse(int argc, char **argv, target_ctrl *c)
             fin_cli_value(&cli, &c->free_edge, " needs a value");
         else if (!strcmp(a, "--free-edge-curve"))
             fin_cli_value(&cli, &c->free_edge_curve, " needs a value");
+        else if (!strcmp(a, "--commissures"))
+            fin_cli_value(&cli, &c->commissures, " needs a value");
+        else if (!strcmp(a, "--systolic-commissures"))
+            fin_cli_value(&cli, &c->systolic_commissures, " needs a value");
+        else if (!strcmp(a, "--dense"))
+            c->dense = 1;
         else if (!strcmp(a, "--remesh"))
             c->settings.remesh = 1;
         else if (!strcmp(a, "--noise")) {
@@ -125,6 +138,10 @@ static int parse(int argc, char **argv, target_ctrl *c)
         fin_cli_error(&cli, "need FORWARD and -o TARGET");
     if (!c->help && !c->free_edge != !c->free_edge_curve)
         fin_cli_error(&cli, "--free-edge and --free-edge-curve go together");
+    if (!c->help && !c->commissures != !c->systolic_commissures)
+        fin_cli_error(&cli, "--commissures and --systolic-commissures go together");
+    if (!c->help && (c->commissures || c->dense) && !c->free_edge)
+        fin_cli_error(&cli, "--dense and --commissures need --free-edge and --free-edge-curve");
     return fin_cli_status(&cli);
 }
 
@@ -133,16 +150,24 @@ static int run(const target_ctrl *ctrl)
     int status = FIN_OK;
     double start = fin_wall_seconds();
     fin_mesh *forward = NULL, *target = NULL;
-    fin_markup *dia = NULL, *sys = NULL;
+    fin_markup *dia = NULL, *dense = NULL, *sys = NULL, *comm = NULL, *comm_sys = NULL;
     FIN_TRY(fin_mesh_read(ctrl->input, &forward));
-    double min_distance = 0, curve_off = 0;
+    double min_distance = 0, curve_off = 0, comm_off = 0;
     FIN_TRY(fin_target_build(forward, &ctrl->settings, &target, &min_distance));
     if (ctrl->free_edge) { /* computed before anything is written */
         FIN_TRY(fin_markup_read(ctrl->free_edge, 0, &dia));
-        FIN_TRY(fin_target_carry_curve(forward, dia, ctrl->input, &sys, &curve_off));
-        if (curve_off > 0.5)
+        if (ctrl->dense)
+            FIN_TRY(fin_target_densify_curve(forward, dia, ctrl->free_edge, &dense));
+        FIN_TRY(fin_target_carry_curve(forward, dense ? dense : dia, ctrl->input, &sys, &curve_off));
+        if (curve_off > FIN_TARGET_CURVE_TOLERANCE)
             fin_warning("%s: control points up to %.3f mm from the mesh's free edge (was the mesh lofted from it?)",
                         ctrl->free_edge, curve_off);
+        if (ctrl->commissures) {
+            FIN_TRY(fin_markup_read(ctrl->commissures, 0, &comm));
+            FIN_TRY(fin_target_carry_curve(forward, comm, ctrl->input, &comm_sys, &comm_off));
+            if (comm_off > FIN_TARGET_CURVE_TOLERANCE)
+                fin_warning("%s: points up to %.3f mm from the mesh's free edge", ctrl->commissures, comm_off);
+        }
     }
     json_t *removed = json_array();
     for (size_t r = 0; r < ctrl->settings.n_remove; r++)
@@ -161,14 +186,21 @@ static int run(const target_ctrl *ctrl)
              target->n_points, target->n_cells, ctrl->settings.remesh ? " (re-meshed)" : "", min_distance);
     if (sys) {
         FIN_TRY(fin_markup_write(sys, ctrl->free_edge_curve));
-        fin_info("wrote %s: %zu control points carried (up to %.4f mm off the free edge)", ctrl->free_edge_curve,
-                 sys->n_points, curve_off);
+        fin_info("wrote %s: %zu %s carried (up to %.4f mm off the free edge)", ctrl->free_edge_curve, sys->n_points,
+                 dense ? "free-edge nodes" : "control points", curve_off);
+    }
+    if (comm_sys) {
+        FIN_TRY(fin_markup_write(comm_sys, ctrl->systolic_commissures));
+        fin_info("wrote %s: %zu points carried", ctrl->systolic_commissures, comm_sys->n_points);
     }
 cleanup:
     fin_mesh_destroy(&forward);
     fin_mesh_destroy(&target);
     fin_markup_destroy(&dia);
+    fin_markup_destroy(&dense);
     fin_markup_destroy(&sys);
+    fin_markup_destroy(&comm);
+    fin_markup_destroy(&comm_sys);
     return status;
 }
 

@@ -5,6 +5,7 @@
 #include "target_surface.h"
 
 #include "bvh.h"
+#include "curve.h"
 #include "geom.h"
 #include "log.h"
 #include "quality.h"
@@ -355,5 +356,63 @@ int fin_target_carry_curve(const fin_mesh *forward, const fin_markup *curve, con
     fin_free(moved);
     if (max_off)
         *max_off = worst;
+    return status;
+}
+
+typedef struct node_stop {
+    double s;  /* arc length along the diastolic curve, mm */
+    size_t id; /* mesh node */
+} node_stop;
+
+static int by_arclength(const void *a, const void *b)
+{
+    double x = ((const node_stop *)a)->s, y = ((const node_stop *)b)->s;
+    return (x > y) - (x < y);
+}
+
+int fin_target_densify_curve(const fin_mesh *forward, const fin_markup *curve, const char *where, fin_markup **out)
+{
+    *out = NULL;
+    if (curve->type == FIN_MARKUP_POINT_LIST)
+        return fin_error(FIN_ERR_INPUT, "%s: a point list, not a curve, cannot be densified", where);
+    const fin_array *fe = fin_mesh_point_array(forward, "free_edge");
+    if (!fe || fe->type != FIN_ARRAY_INT)
+        return fin_error(FIN_ERR_INPUT, "%s: no int point array \"free_edge\" (a finesse-loft mesh's tag)", where);
+    fin_curve *c = NULL;
+    int status = fin_curve_create(curve->points, curve->n_points, curve->type == FIN_MARKUP_CLOSED_CURVE, where, &c);
+    if (status != FIN_OK)
+        return status;
+    node_stop *stops = fin_malloc((forward->n_points + 1) * sizeof *stops);
+    double *points = fin_malloc(3 * (forward->n_points + 1) * sizeof *points);
+    if (!stops || !points) {
+        status = fin_error(FIN_ERR_MEMORY, "out of memory");
+        goto cleanup;
+    }
+    size_t n = 0;
+    double length = fin_curve_length(c);
+    for (size_t p = 0; p < forward->n_points; p++) {
+        if (!fe->ints[p])
+            continue;
+        double s, d;
+        fin_curve_project(c, forward->points + 3 * p, &s, &d, NULL);
+        if (d > FIN_TARGET_CURVE_TOLERANCE)
+            continue; /* a free-edge node of another curve (or far off this one) */
+        if (fin_curve_closed(c) && s >= length * (1 - 1e-9))
+            s -= length; /* the start node, projected onto the closing end */
+        stops[n++] = (node_stop){s, p};
+    }
+    if (n < 3) {
+        status = fin_error(FIN_ERR_INPUT, "%s: %zu mesh nodes tagged free_edge lie within %.2f mm of the curve (at "
+                           "least 3 needed; was the mesh lofted from it?)", where, n, FIN_TARGET_CURVE_TOLERANCE);
+        goto cleanup;
+    }
+    qsort(stops, n, sizeof *stops, by_arclength);
+    for (size_t k = 0; k < n; k++)
+        memcpy(points + 3 * k, forward->points + 3 * stops[k].id, 3 * sizeof *points);
+    status = fin_markup_create(curve->type, curve->name, n, points, NULL, out);
+cleanup:
+    fin_curve_destroy(&c);
+    fin_free(stops);
+    fin_free(points);
     return status;
 }

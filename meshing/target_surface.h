@@ -29,6 +29,18 @@
  * are used downstream, not where each control point came from: finesse-annulus
  * maps nodes by relative arc length between the commissures.
  *
+ * Densified curve (fin_target_densify_curve): an image at the mesh's resolution
+ * sees the folds of a closed valve's free edge between the clicked points; a
+ * spline through the carried control points alone cuts across them (TC3, 2 mm:
+ * 12 % short, and the prescribed edge then crushes the rows behind it).  The
+ * dense curve's points are the mesh nodes tagged free_edge within
+ * FIN_TARGET_CURVE_TOLERANCE of the curve, in the order of their arc length along
+ * it: the mesh's own free-edge polyline, which a carry moves exactly with the
+ * nodal displacements.  (The curve's own control points are left out: they lie up
+ * to a fifth of a millimetre off the mesh's chords on a 2 mm mesh, and carried
+ * with that offset unrotated where the edge folds they made the polyline zigzag,
+ * the mapped free edge wrinkle by 0.15 mm node to node and the forward fail.)
+ *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
 #ifndef FIN_TARGET_SURFACE_H
@@ -38,6 +50,9 @@
 #include "mesh.h"
 
 enum { FIN_TARGET_MAX_REMOVE = 8 };
+/** mm: a free-edge node this near the curve lies on it (the loft puts its free-edge nodes
+ * on the curve to well under a micrometre; a node of another leaflet's edge is far off). */
+#define FIN_TARGET_CURVE_TOLERANCE 0.5
 
 typedef struct fin_target_settings {
     int remesh;                   /**< 1: medial-dual re-mesh (no shared node) */
@@ -64,5 +79,14 @@ int fin_target_build(const fin_mesh *forward, const fin_target_settings *setting
  */
 int fin_target_carry_curve(const fin_mesh *forward, const fin_markup *curve, const char *where, fin_markup **out,
                            double *max_off);
+
+/**
+ * The mesh nodes tagged free_edge within FIN_TARGET_CURVE_TOLERANCE of @p curve (an
+ * open or closed curve on the reference free edge), ordered by arc length along it,
+ * as a markup of the curve's type and name (unlabelled points).  Errors: a point list,
+ * no int point array free_edge, fewer than 3 such nodes, a curve fin_curve_create
+ * refuses.
+ */
+int fin_target_densify_curve(const fin_mesh *forward, const fin_markup *curve, const char *where, fin_markup **out);
 
 #endif /* FIN_TARGET_SURFACE_H */

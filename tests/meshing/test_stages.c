@@ -2,6 +2,7 @@
  * end to end through their files, bad inputs, and the real Texas TriValve data.
  */
 #include "bvh.h"
+#include "geom.h"
 #include "log.h"
 #include "markups.h"
 #include "mesh.h"
@@ -311,10 +312,10 @@ static void carry_motion(int translate_only, const double *x, double *y)
         similarity(x, y);
 }
 
-static void carry_case(const char *dir, int translate_only, double *worst, double *max_off, size_t *n, int *ok)
+/* Write DIR/moved-T.vtkhdf: the case's mesh with carry_motion() as its displacement. */
+static void write_moved_forward(const char *dir, int translate_only, char *fwd, size_t size)
 {
-    char path[800], fwd[800], curve[800];
-    *ok = 0;
+    char path[800];
     fin_mesh *mesh = NULL;
     snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
     TEST_OK(fin_mesh_read(path, &mesh));
@@ -326,9 +327,16 @@ static void carry_case(const char *dir, int translate_only, double *worst, doubl
         for (int k = 0; k < 3; k++)
             u->reals[3 * i + k] = y[k] - x[k];
     }
-    snprintf(fwd, sizeof fwd, "%s/moved-%d.vtkhdf", dir, translate_only);
+    snprintf(fwd, size, "%s/moved-%d.vtkhdf", dir, translate_only);
     TEST_OK(fin_mesh_write(mesh, fwd, FIN_SPACE_LPS));
     fin_mesh_destroy(&mesh);
+}
+
+static void carry_case(const char *dir, int translate_only, double *worst, double *max_off, size_t *n, int *ok)
+{
+    char path[800], fwd[800], curve[800];
+    *ok = 0;
+    write_moved_forward(dir, translate_only, fwd, sizeof fwd);
     snprintf(curve, sizeof curve, "%s/carried-%d.mrk.json", dir, translate_only);
     int rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/t-%d.vtk --free-edge %s/free_edge.mrk.json "
                       "--free-edge-curve %s", test_bin_dir(), fwd, dir, translate_only, dir, curve);
@@ -379,6 +387,150 @@ static void test_target_free_edge_curve(void)
     int rc = test_run(out, sizeof out, "%s/finesse-target %s/mesh.vtkhdf -o %s/x.vtk --free-edge-curve %s/x.mrk.json",
                       test_bin_dir(), dir, dir, dir);
     TEST_CHECK(rc == 2 && strstr(out, "go together"), "option alone: exit %d, %s", rc, out);
+}
+
+/* Index of the point of @p m within @p tol of @p y, or -1. */
+static long find_point(const fin_markup *m, const double y[3], double tol)
+{
+    for (size_t j = 0; j < m->n_points; j++)
+        if (sqrt(fin_geom_distance2(m->points + 3 * j, y)) <= tol)
+            return (long)j;
+    return -1;
+}
+
+/* Renumber the nodes of @p mesh by i -> (k i + 3) mod n (k coprime to n, about n/2):
+ * points, point arrays, node sets and connectivity, so that no two nodes keep their
+ * neighbours' numbers (the loft numbers free-edge nodes along the edge). */
+static void shuffle_nodes(fin_mesh *mesh)
+{
+    size_t n = mesh->n_points, k = n / 2 + 1;
+    for (size_t a = k, b = n; b;) { /* gcd(k, n) */
+        size_t r = a % b;
+        a = b, b = r;
+        if (!b && a != 1)
+            k++, a = k, b = n;
+    }
+    size_t *perm = fin_malloc(n * sizeof *perm);
+    double *tmp = fin_malloc(3 * n * sizeof *tmp);
+    for (size_t i = 0; i < n; i++)
+        perm[i] = (k * i + 3) % n;
+    memcpy(tmp, mesh->points, 3 * n * sizeof *tmp);
+    for (size_t i = 0; i < n; i++)
+        memcpy(mesh->points + 3 * perm[i], tmp + 3 * i, 3 * sizeof *tmp);
+    for (size_t a = 0; a < mesh->point_data.count; a++) {
+        fin_array *arr = mesh->point_data.items[a];
+        size_t c = (size_t)arr->components, bytes = c * (arr->type == FIN_ARRAY_INT ? sizeof(int) : sizeof(double));
+        unsigned char *data = arr->type == FIN_ARRAY_INT ? (unsigned char *)arr->ints : (unsigned char *)arr->reals;
+        unsigned char *copy = fin_malloc(n * bytes);
+        memcpy(copy, data, n * bytes);
+        for (size_t i = 0; i < n; i++)
+            memcpy(data + perm[i] * bytes, copy + i * bytes, bytes);
+        fin_free(copy);
+    }
+    for (size_t t = 0; t < mesh->node_sets.count; t++)
+        for (size_t j = 0; j < mesh->node_sets.items[t]->count; j++)
+            mesh->node_sets.items[t]->ids[j] = (int64_t)perm[mesh->node_sets.items[t]->ids[j]];
+    for (int64_t j = 0; j < mesh->offsets[mesh->n_cells]; j++)
+        mesh->connectivity[j] = (int64_t)perm[mesh->connectivity[j]];
+    fin_free(perm);
+    fin_free(tmp);
+}
+
+/* finesse-target --dense: the carried curve is the mesh's free-edge polyline.  Under
+ * a translation (carried exactly, 1e-12 mm) every point is a moved free-edge node and
+ * each node appears once (counts); consecutive points are at most the longest
+ * free-edge edge apart (a wrong order would jump across the valve), and the closed
+ * polyline is exactly as long as the mesh's free edge (1e-9 relative: the same edges
+ * summed in another order); the commissures are carried with the same exactness.  The
+ * mesh's nodes are renumbered first, so that the order is the stage's, not the loft's.
+ * A point list given as the curve is refused and nothing is written. */
+static void test_target_dense_curve(void)
+{
+    char dir[600], fwd[800], path[800];
+    snprintf(dir, sizeof dir, "%s/tc3dense", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
+    fin_mesh *mesh = NULL;
+    snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
+    TEST_OK(fin_mesh_read(path, &mesh));
+    shuffle_nodes(mesh); /* (else node order alone would pass the order checks) */
+    TEST_OK(fin_mesh_write(mesh, path, FIN_SPACE_LPS));
+    fin_mesh_destroy(&mesh);
+    write_moved_forward(dir, 1, fwd, sizeof fwd);
+    int rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/t.vtk --free-edge %s/free_edge.mrk.json "
+                      "--free-edge-curve %s/dense.mrk.json --dense --commissures %s/commissures_free_edge.mrk.json "
+                      "--systolic-commissures %s/comm.mrk.json", test_bin_dir(), fwd, dir, dir, dir, dir, dir);
+    TEST_CHECK(rc == 0, "dense carry exit %d: %s", rc, out);
+    fin_markup *dense = NULL, *comm = NULL, *comm_sys = NULL;
+    snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
+    TEST_OK(fin_mesh_read(path, &mesh));
+    snprintf(path, sizeof path, "%s/dense.mrk.json", dir);
+    TEST_OK(fin_markup_read(path, 0, &dense));
+    snprintf(path, sizeof path, "%s/commissures_free_edge.mrk.json", dir);
+    TEST_OK(fin_markup_read(path, 0, &comm));
+    snprintf(path, sizeof path, "%s/comm.mrk.json", dir);
+    TEST_OK(fin_markup_read(path, 0, &comm_sys));
+    const fin_array *fe = fin_mesh_point_array(mesh, "free_edge");
+    TEST_CHECK(fe != NULL, "free_edge tag");
+    if (!fe) {
+        fin_mesh_destroy(&mesh);
+        return;
+    }
+    size_t nodes = 0, node_hits = 0;
+    unsigned char *used = fin_calloc(dense->n_points + 1, 1);
+    for (size_t i = 0; i < mesh->n_points; i++) {
+        if (!fe->ints[i])
+            continue;
+        nodes++;
+        double y[3];
+        carry_motion(1, mesh->points + 3 * i, y);
+        long k = find_point(dense, y, 1e-12);
+        if (k >= 0 && !used[k])
+            used[k] = 1, node_hits++;
+    }
+    fin_free(used);
+    fin_edge *edges = NULL;
+    size_t n_edges = 0;
+    double longest = 0, mesh_length = 0;
+    TEST_OK(fin_mesh_edges(mesh, &edges, &n_edges, NULL));
+    for (size_t e = 0; e < n_edges; e++) {
+        if (edges[e].cell[1] >= 0 || !fe->ints[edges[e].a] || !fe->ints[edges[e].b])
+            continue;
+        double d = sqrt(fin_geom_distance2(mesh->points + 3 * edges[e].a, mesh->points + 3 * edges[e].b));
+        mesh_length += d;
+        longest = d > longest ? d : longest;
+    }
+    fin_free(edges);
+    double dense_length = 0, widest = 0;
+    for (size_t j = 0; j < dense->n_points; j++) {
+        double d = sqrt(fin_geom_distance2(dense->points + 3 * j, dense->points + 3 * ((j + 1) % dense->n_points)));
+        dense_length += d;
+        widest = d > widest ? d : widest;
+    }
+    TEST_CHECK(nodes > 10 && node_hits == nodes && dense->n_points == nodes,
+               "%zu of %zu free-edge nodes carried exactly, %zu points", node_hits, nodes, dense->n_points);
+    TEST_CHECK(widest <= longest + 1e-9, "consecutive points %.3f mm apart, longest free-edge edge %.3f mm", widest,
+               longest);
+    TEST_CLOSE(dense_length, mesh_length, 0, 1e-9, "dense polyline = the mesh's free edge");
+    TEST_CHECK(comm_sys->n_points == comm->n_points, "%zu commissures carried of %zu", comm_sys->n_points,
+               comm->n_points);
+    for (size_t j = 0; j < comm->n_points && j < comm_sys->n_points; j++) {
+        double y[3];
+        carry_motion(1, comm->points + 3 * j, y);
+        TEST_CHECK(sqrt(fin_geom_distance2(comm_sys->points + 3 * j, y)) < 1e-12, "commissure %zu carried exactly",
+                   j + 1);
+    }
+    fin_mesh_destroy(&mesh);
+    fin_markup_destroy(&dense);
+    fin_markup_destroy(&comm);
+    fin_markup_destroy(&comm_sys);
+    /* refused: --dense alone; a point list as the curve (nothing written) */
+    rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/x.vtk --dense", test_bin_dir(), fwd, dir);
+    TEST_CHECK(rc == 2 && strstr(out, "--dense"), "--dense alone: exit %d, %s", rc, out);
+    snprintf(path, sizeof path, "%s/y.vtk", dir);
+    rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s --free-edge %s/commissures_free_edge.mrk.json "
+                  "--free-edge-curve %s/y.mrk.json --dense", test_bin_dir(), fwd, path, dir, dir);
+    TEST_CHECK(rc == 1 && strstr(out, "point list") && !test_file_exists(path), "point list densified: exit %d, %s",
+               rc, out);
 }
 
 /* finesse-target: re-meshed, noisy, with regions removed. */
@@ -564,4 +716,5 @@ static void test_medial_and_refusal(void)
 
 TEST_MAIN(TEST(test_cases_end_to_end), TEST(test_medial_and_refusal), TEST(test_loft_bad_inputs), TEST(test_import_vtk),
           TEST(test_annulus_similarity_files), TEST(test_free_edge_similarity_files), TEST(test_target_free_edge_curve),
+          TEST(test_target_dense_curve),
           TEST(test_target))
