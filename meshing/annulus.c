@@ -18,7 +18,8 @@
  * and not on the annulus, mapped from the [case] free_edge curve to systolic_free_edge
  * between the free_edge_commissures (systolic_free_edge_commissures), written as point
  * array "displacement", the array finesse-forward and finesse-enforce read with
- * --free-edge FILE; metadata "free_edge".
+ * --free-edge FILE; metadata "free_edge".  A systolic free edge more than 8 % shorter than
+ * the diastolic one gets a warning (the prescribed edge would crush the leaflets' edge).
  *
  * Files default, when a case config is given (-c), to its [case] annulus,
  * systolic_annulus, commissures and systolic_commissures.  Without systolic commissures, the
@@ -47,6 +48,11 @@
 #include <string.h>
 
 #define PROGRAM "finesse-annulus"
+/* A systolic free edge this much shorter than the diastolic one is warned about: on
+ * TC3 (2 mm) the truth's edge, carried at the curve's 40 control points, came out 12 %
+ * short and the forward that followed it failed; carried at every free-edge node, 3 %
+ * short, and it converged. */
+#define FREE_EDGE_SHORTENING_WARN 0.08
 enum { MAX_SETS = 64 };
 
 typedef struct annulus_ctrl {
@@ -267,6 +273,10 @@ static int run(const annulus_ctrl *ctrl)
     double Ld = fin_curve_length(dia), Ls = fin_curve_length(sys);
     double hd = fin_curve_height(dia), hs = fin_curve_height(sys);
     fin_info("perimeter: diastolic %.3f mm, systolic %.3f mm (%+.2f %%)", Ld, Ls, 100 * (Ls / Ld - 1));
+    if (ctrl->free_edge && Ls < (1 - FREE_EDGE_SHORTENING_WARN) * Ld)
+        fin_warning("%s is %.0f %% shorter than %s: the prescribed edge compresses the leaflets' free edge by "
+                    "that much (a closed valve's edge folds between clicked points, and a spline through few "
+                    "of them cuts across the folds: give the curve densely)", ps, 100 * (1 - Ls / Ld), pd);
     fin_info("%s height: diastolic %.3f mm, systolic %.3f mm", what, hd, hs);
     fin_info("displacement of %zu %s nodes: min %.3f, median %.3f, max %.3f mm (nodes up to %.3f mm "
              "off the diastolic curve)", n_ann, what, mags[0], median, max_u, max_off);

@@ -247,7 +247,8 @@ static void test_annulus_similarity_files(void)
  * is reproduced at every free-edge node off the annulus to 1e-9 mm (same reason as
  * above), in the point array "displacement" that finesse-forward --free-edge reads;
  * zero elsewhere.  Without a systolic free edge it refuses, naming the keys, and
- * writes nothing. */
+ * writes nothing; a systolic edge 15 % shorter than the diastolic one is warned about
+ * (bound 8 %), one 5 % longer is not. */
 static void test_free_edge_similarity_files(void)
 {
     char dir[600], path[800], disp[800];
@@ -295,6 +296,16 @@ static void test_free_edge_similarity_files(void)
     TEST_CHECK(json_integer_value(json_object_get(info, "free_edge_nodes")) == (json_int_t)mapped,
                "metadata free_edge_nodes");
     fin_mesh_destroy(&mesh);
+    TEST_CHECK(!strstr(out, "shorter"), "no shortening warning at scale %.2f: %s", similarity_scale, out);
+    /* a systolic edge 15 % shorter (scale 0.85) is mapped, with a warning naming the file */
+    double saved = similarity_scale;
+    similarity_scale = 0.85;
+    TEST_CHECK(write_similar_markup(src, path) == 0, "shrunk free edge %s", path);
+    similarity_scale = saved;
+    rc = test_run(out, sizeof out,
+                  "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf --set case.systolic_free_edge=%s -o %s",
+                  test_bin_dir(), dir, dir, path, disp);
+    TEST_CHECK(rc == 0 && strstr(out, "15 % shorter") && strstr(out, path), "shrunk edge: exit %d, %s", rc, out);
 }
 
 /* finesse-target --free-edge-curve: the diastolic free-edge curve carried with a
