@@ -234,7 +234,7 @@ const fin_config_key fin_config_schema[] = {
      * starts from a deliberately different forward run, as in issue 7: 0.7x the
      * pressure, and a CEF of 6 N [paper, Section 3.1.3] instead of chordae. */
     REAL("pipeline", "finesse_pressure_factor", NONE, "0.7", NONNEGATIVE, "FINESSE forward run: pressure as a multiple of the case's [loads] pressure (synthetic cases; 1: the true pressure)."),
-    CHOICE("pipeline", "finesse_chordae", "cef", "cef|prescribed-free-edge|chordae", "FINESSE forward run of a case with chordae: replace them by a CEF or a prescribed free edge, or keep them."),
+    CHOICE("pipeline", "finesse_chordae", "cef", "cef|prescribed-free-edge|free-edge-curve|chordae", "FINESSE forward run of a case with chordae: replace them by a CEF, by a prescribed free edge (prescribed-free-edge: the truth's nodal motion; free-edge-curve: mapped from the systolic free-edge curve finesse-target carries from the truth, as an image would show it), or keep them."),
     REAL("pipeline", "finesse_cef_force", FORCE, "6 N", NONNEGATIVE, "CEF of the FINESSE forward run when finesse_chordae is cef (paper: about 6 N)."),
     TEXT("pipeline", "finesse_set", "", "Further overrides of the FINESSE forward run, 'section.key=value; ...'."),
     TEXT("pipeline", "truth_set", "", "Overrides of a synthetic case's truth forward run, 'section.key=value; ...'."),

@@ -15,10 +15,16 @@
 #   case.ini, mesh.vtkhdf   finesse-synth + finesse-loft (synthetic: cases.mk for tc1-tc3),
 #                           or finesse-loft -c CASE.ini (real case: lofted or imported)
 #   annulus.vtkhdf          finesse-annulus, when [loads] annulus_motion is on
+#   free_edge.vtkhdf        finesse-annulus --free-edge, when the FINESSE run follows a
+#                           free edge mapped from curves (pipeline/case-info FREE_EDGE):
+#                           synthetic, from the systolic curves the target step carries
+#                           from the truth; real, from [case] systolic_free_edge
 #   truth.vtkhdf            synthetic only: finesse-forward with the case's own settings
 #                           ([pipeline] truth_set on top)
 #   target.vtk              synthetic only: finesse-target of the truth (remeshed, optional
-#                           noise: [pipeline] target_*); a real case's target is its own
+#                           noise: [pipeline] target_*; with finesse_chordae =
+#                           free-edge-curve also systolic_free_edge{,_commissures}.mrk.json);
+#                           a real case's target is its own
 #   forward.vtkhdf          the FINESSE forward run: for a synthetic case deliberately
 #                           wrong (pressure x finesse_pressure_factor, CEF instead of
 #                           chordae: [pipeline] finesse_*), then finesse_set
@@ -62,6 +68,7 @@ PIPE_RESULT := $(if $(filter yes,$(PIPE_HAVE_ENFORCE)),enforced,forward)
 # $(1) name   $(2) kind (tc1|tc2|tc3|real)   $(3) annulus motion (yes|no)
 # $(4) target file name ([case] target)      $(5) source case file
 # $(6) yes: this file makes case.ini (synthetic) / mesh.vtkhdf; no: cases.mk does
+# $(7) yes: the FINESSE run follows a free edge mapped from curves (free_edge.vtkhdf)
 define pipe_case_chain
 PIPE_DIR_$(1)    := $(RUNS)/$(1)
 PIPE_SYN_$(1)    := $(if $(filter real,$(2)),,yes)
@@ -71,6 +78,7 @@ PIPE_INI_$(1)    := $(if $(filter real,$(2)),$(5),$(RUNS)/$(1)/case.ini)
 PIPE_TARGET_$(1) := $(if $(filter real,$(2)),$(dir $(5))$(4),$(RUNS)/$(1)/$(4))
 PIPE_ANN_$(1)    := $(if $(filter yes,$(3)),$(RUNS)/$(1)/annulus.vtkhdf)
 PIPE_RES_$(1)    := $(RUNS)/$(1)/$(PIPE_RESULT).vtkhdf
+PIPE_FE_$(1)     := $(if $(filter yes,$(7)),$(RUNS)/$(1)/free_edge.vtkhdf)
 
 ifeq ($(6)$(if $(filter real,$(2)),,syn),yessyn)
 $(RUNS)/$(1)/case.ini: $(5) $(call pipe_bin,synth)
@@ -95,6 +103,13 @@ $(RUNS)/$(1)/truth.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_AN
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step forward_truth --role truth --config $$(PIPE_INI_$(1)) -- \
 	    $(BIN)/finesse-forward $$< -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
 
+# (the target step writes the synthetic systolic free-edge curves beside the target)
+$(RUNS)/$(1)/free_edge.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $(call pipe_bin,annulus) \
+    $$(if $$(PIPE_SYN_$(1)),$$(PIPE_TARGET_$(1)))
+	$$(if $(Q),@echo "  FREEEDGE $$@")
+	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step free_edge --role free-edge --config $$(PIPE_INI_$(1)) -- \
+	    $(BIN)/finesse-annulus --free-edge --mesh $$< -c $$(PIPE_INI_$(1)) -o $$@ -q
+
 ifeq ($$(PIPE_SYN_$(1)),yes)
 $$(PIPE_TARGET_$(1)): $(RUNS)/$(1)/truth.vtkhdf $$(PIPE_INI_$(1)) $(call pipe_bin,target)
 	$$(if $(Q),@echo "  TARGET  $$@")
@@ -103,16 +118,17 @@ $$(PIPE_TARGET_$(1)): $(RUNS)/$(1)/truth.vtkhdf $$(PIPE_INI_$(1)) $(call pipe_bi
 endif
 
 # A synthetic case's FINESSE run waits for its truth: with [pipeline] finesse_chordae =
-# prescribed-free-edge, run-step hands the truth to finesse-forward/-enforce (--free-edge).
+# prescribed-free-edge, run-step hands the truth to finesse-forward/-enforce (--free-edge);
+# with a free edge from curves, free_edge.vtkhdf.
 $(RUNS)/$(1)/forward.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) $(call pipe_bin,forward) \
-    $$(if $$(PIPE_SYN_$(1)),$(RUNS)/$(1)/truth.vtkhdf)
+    $$(if $$(PIPE_SYN_$(1)),$(RUNS)/$(1)/truth.vtkhdf) $$(PIPE_FE_$(1))
 	@mkdir -p $$(@D)
 	$$(if $(Q),@echo "  FORWARD $$@")
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step forward --role finesse --config $$(PIPE_INI_$(1)) -- \
 	    $(BIN)/finesse-forward $$< -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
 
 $(RUNS)/$(1)/enforced.vtkhdf: $(RUNS)/$(1)/forward.vtkhdf $$(PIPE_TARGET_$(1)) $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) \
-    $(call pipe_bin,enforce)
+    $$(PIPE_FE_$(1)) $(call pipe_bin,enforce)
 	$$(if $(Q),@echo "  ENFORCE $$@")
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step enforce --role finesse --config $$(PIPE_INI_$(1)) -- \
 	    $(ENFORCE_BIN) $$< $$(PIPE_TARGET_$(1)) -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
@@ -164,7 +180,7 @@ $(eval _pipe_name := $(word 1,$(_pipe_info)))
 $(if $(filter $(_pipe_name),$(PIPE_CASE_NAMES)),$(if $(filter $(_pipe_name),$(TC_CASES)),$(if $(filter $(abspath configs/$(_pipe_name).ini),$(abspath $(word 5,$(_pipe_info)))),,$(error $(1): case name $(_pipe_name) is taken by configs/$(_pipe_name).ini (runs/$(_pipe_name)): rename the folder or give another RUNS=)),$(error $(1): a second case named $(_pipe_name))))
 $(if $(filter $(_pipe_name),$(PIPE_CASE_NAMES)),,\
   $(eval PIPE_CASE_NAMES += $(_pipe_name))\
-  $(eval $(call pipe_case_chain,$(_pipe_name),$(word 2,$(_pipe_info)),$(word 3,$(_pipe_info)),$(word 4,$(_pipe_info)),$(word 5,$(_pipe_info)),yes)))
+  $(eval $(call pipe_case_chain,$(_pipe_name),$(word 2,$(_pipe_info)),$(word 3,$(_pipe_info)),$(word 4,$(_pipe_info)),$(word 5,$(_pipe_info)),yes,$(word 6,$(_pipe_info)))))
 $(eval PIPE_GOALS += $(RUNS)/$(_pipe_name)/summary.json)
 $(eval PIPE_CHECKS += $(RUNS)/$(_pipe_name)/settings.ini)
 endef
@@ -174,7 +190,7 @@ PIPE_CASE_NAMES :=
 $(foreach c,$(TC_CASES),\
   $(eval _pipe_info := $(shell pipeline/case-info configs/$(c).ini))\
   $(eval PIPE_CASE_NAMES += $(c))\
-  $(eval $(call pipe_case_chain,$(c),$(word 2,$(_pipe_info)),$(word 3,$(_pipe_info)),$(word 4,$(_pipe_info)),configs/$(c).ini,no)))
+  $(eval $(call pipe_case_chain,$(c),$(word 2,$(_pipe_info)),$(word 3,$(_pipe_info)),$(word 4,$(_pipe_info)),configs/$(c).ini,no,$(word 6,$(_pipe_info)))))
 
 .PHONY: $(TC_CASES)
 $(foreach c,$(TC_CASES),$(eval $(c): $(RUNS)/$(c)/summary.json))

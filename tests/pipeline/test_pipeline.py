@@ -112,20 +112,112 @@ def check_runtime_variants(tmp):
             r = subprocess.run([os.path.join(BIN, "finesse-settings"), "json", path] + sets, capture_output=True,
                                text=True)
             check(r.returncode == 0, "runtime study %s '%s': settings refused: %s" % (case, label, r.stderr.strip()))
-    # A prescribed-free-edge FINESSE run reads the truth's result as well as settings:
-    # never shared, and asking for its key before the truth exists prints no error.
-    pfe = os.path.join(tmp, "pfe")
-    os.makedirs(pfe, exist_ok=True)
+    # A prescribed-free-edge FINESSE run reads the truth's result (or the motion mapped
+    # from curves) as well as settings: never shared, and asking for its key before that
+    # file exists prints no error.
+    for mode in ("prescribed-free-edge", "free-edge-curve"):
+        pfe = os.path.join(tmp, "pfe-" + mode)
+        os.makedirs(pfe, exist_ok=True)
+        with open(os.path.join(ROOT, "configs", "tc3.ini")) as f:
+            lines = f.readlines()
+        study.set_key(lines, "pipeline", "finesse_chordae", mode)
+        with open(os.path.join(pfe, "case.ini"), "w") as f:
+            f.write("".join(lines))
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err):
+            key = study.forward_key(ROOT, BIN, run_step.role_sets, pfe, "finesse")
+        check(key is None and err.getvalue() == "", "study: %s forward key %r, stderr %r"
+              % (mode, key, err.getvalue()))
+
+
+def check_free_edge_curve_chain(tmp):
+    """[pipeline] finesse_chordae = free-edge-curve (a TC3 case file): pipeline/case-info
+    says FREE_EDGE yes (configs/tc3.ini itself: no); the chain runs finesse-annulus
+    --free-edge after the target and before the FINESSE forward run; run-step hands the
+    target step the case's diastolic curve and commissures (relative to the case file)
+    with --dense and the two systolic files in the run folder, the free-edge step those
+    files, and the FINESSE runs --free-edge DIR/free_edge.vtkhdf with the chordae off and
+    the prescribed edge on; before that file exists the FINESSE run stops with a message
+    naming it.  A case with two free-edge curves (TC2) is refused with a message.  A real
+    case with [loads] prescribed_free_edge on gets the step from its own curves."""
+    run_step = load_script("run-step")
+    info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), os.path.join(ROOT, "configs", "tc3.ini")],
+                          capture_output=True, text=True).stdout.split()
+    check(info[5:] == ["no"], "case-info configs/tc3.ini: %s (FREE_EDGE no expected)" % info)
+    case_dir = os.path.join(tmp, "fec-case")
+    run_dir = os.path.join(tmp, "fec-runs", "tc3fec")
+    os.makedirs(case_dir)
+    os.makedirs(run_dir)
+    study = load_script("study")
+    with open(os.path.join(ROOT, "configs", "tc3.ini")) as f:
+        lines = f.readlines()
+    study.set_key(lines, "pipeline", "finesse_chordae", "free-edge-curve")
+    ini = os.path.join(case_dir, "tc3fec.ini")
+    with open(ini, "w") as f:
+        f.write("".join(lines))
+    info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), ini], capture_output=True, text=True)
+    check(info.stdout.split()[5:] == ["yes"], "case-info free-edge-curve: %s (FREE_EDGE yes expected)" % info.stdout)
+    r = make(os.path.join(tmp, "fec-runs"), "-n", "CASE=" + ini)
+    steps = steps_run(r.stdout)
+    check(r.returncode == 0 and "free_edge" in steps and "target" in steps and "forward" in steps
+          and steps.index("target") < steps.index("free_edge") < steps.index("forward"),
+          "free-edge-curve chain: steps %s (exit %d, %s)" % (steps, r.returncode, r.stderr[-500:]))
+    target = run_step.role_sets("target", ini, BIN, run_dir)
+    sys_curve = os.path.join(run_dir, "systolic_free_edge.mrk.json")
+    sys_comm = os.path.join(run_dir, "systolic_free_edge_commissures.mrk.json")
+    expect = ["--free-edge", os.path.join(case_dir, "free_edge.mrk.json"), "--dense", "--free-edge-curve", sys_curve,
+              "--commissures", os.path.join(case_dir, "commissures_free_edge.mrk.json"),
+              "--systolic-commissures", sys_comm]
+    check(target[-len(expect):] == expect, "target role: %s, expected ... %s" % (target, expect))
+    fe = run_step.role_sets("free-edge", ini, BIN, run_dir)
+    check(fe == ["--systolic", sys_curve, "--systolic-commissures", sys_comm], "free-edge role: %s" % fe)
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            run_step.role_sets("finesse", ini, BIN, run_dir)
+            stopped = False
+        except SystemExit:
+            stopped = True
+    check(stopped and "free_edge.vtkhdf" in err.getvalue(), "finesse role before free_edge.vtkhdf: stopped %s, %r"
+          % (stopped, err.getvalue()))
+    with open(os.path.join(run_dir, "free_edge.vtkhdf"), "w") as f:
+        f.write("stand-in")
+    fin = run_step.role_sets("finesse", ini, BIN, run_dir)
+    joined = " ".join(fin)
+    check(fin[:2] == ["--free-edge", os.path.join(run_dir, "free_edge.vtkhdf")] and "chordae.enabled=no" in fin
+          and "loads.prescribed_free_edge=yes" in fin and "cef_force" not in joined,
+          "finesse role: %s" % fin)
     with open(os.path.join(ROOT, "configs", "tc2.ini")) as f:
         lines = f.readlines()
-    study.set_key(lines, "pipeline", "finesse_chordae", "prescribed-free-edge")
-    with open(os.path.join(pfe, "case.ini"), "w") as f:
+    study.set_key(lines, "pipeline", "finesse_chordae", "free-edge-curve")
+    ini2 = os.path.join(case_dir, "tc2fec.ini")
+    with open(ini2, "w") as f:
         f.write("".join(lines))
     err = io.StringIO()
     with contextlib.redirect_stderr(err):
-        key = study.forward_key(ROOT, BIN, run_step.role_sets, pfe, "finesse")
-    check(key is None and err.getvalue() == "", "study: prescribed-free-edge forward key %r, stderr %r"
-          % (key, err.getvalue()))
+        try:
+            run_step.role_sets("target", ini2, BIN, run_dir)
+            stopped = False
+        except SystemExit:
+            stopped = True
+    check(stopped and "one" in err.getvalue() and "free_edge" in err.getvalue(),
+          "two free-edge curves: stopped %s, %r" % (stopped, err.getvalue()))
+    # A real case with a prescribed free edge: the same step from its own [case] curves
+    # (no extra options), and its FINESSE runs read free_edge.vtkhdf; nothing else is set.
+    with open(os.path.join(ROOT, "pipeline", "cases", "texas-healthy", "case.ini")) as f:
+        lines = f.readlines()
+    study.set_key(lines, "loads", "prescribed_free_edge", "yes")
+    study.set_key(lines, "case", "systolic_free_edge", "free_edge_systole.mrk.json")
+    ini3 = os.path.join(case_dir, "realfe.ini")
+    with open(ini3, "w") as f:
+        f.write("".join(lines))
+    info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), ini3], capture_output=True, text=True)
+    check(info.stdout.split()[1:2] + info.stdout.split()[5:] == ["real", "yes"],
+          "case-info, real case with a prescribed free edge: %s" % info.stdout)
+    check(run_step.role_sets("free-edge", ini3, BIN, run_dir) == [], "real free-edge role: extra options")
+    fin = run_step.role_sets("finesse", ini3, BIN, run_dir)
+    check(fin[:2] == ["--free-edge", os.path.join(run_dir, "free_edge.vtkhdf")] and "chordae.enabled=no" not in fin
+          and not any(x.startswith("loads.pressure") for x in fin), "real finesse role: %s" % fin)
 
 
 def main():
@@ -143,6 +235,7 @@ def main():
             f.write(TINY)
         case = os.path.join(cases, "tiny")
         check_runtime_variants(tmp)
+        check_free_edge_curve_chain(tmp)
         r = make(runs, "CASE=" + case)
         if not check(r.returncode == 0, "make CASE=tiny failed:\n" + r.stdout[-2000:] + r.stderr[-2000:]):
             print("FAIL: " + failures[0])

@@ -47,12 +47,13 @@ def main():
         info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), folder],
                               capture_output=True, text=True)
         words = info.stdout.split()
-        check(info.returncode == 0 and len(words) == 5 and words[0] != "?",
+        check(info.returncode == 0 and len(words) == 6 and words[0] != "?",
               "%s: pipeline/case-info failed: %s" % (name, info.stdout + info.stderr))
-        if len(words) == 5:
-            # NAME KIND ANNULUS TARGET INI: a real case named after its folder
-            check(words[:3] == [name, "real", annulus],
-                  "%s: case-info says %s, expected '%s real %s'" % (name, words[:3], name, annulus))
+        if len(words) == 6:
+            # NAME KIND ANNULUS TARGET INI FREE_EDGE: a real case named after its folder,
+            # with the CEF (no free edge mapped from curves)
+            check(words[:3] == [name, "real", annulus] and words[5] == "no",
+                  "%s: case-info says %s, expected '%s real %s ... no'" % (name, words, name, annulus))
         proc = subprocess.run([settings, "check", ini], capture_output=True, text=True)
         check(proc.returncode == 0, "%s: finesse-settings check failed: %s" % (name, proc.stderr))
         proc = subprocess.run([settings, "json", ini], capture_output=True, text=True)
