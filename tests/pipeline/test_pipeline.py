@@ -83,6 +83,28 @@ def load_script(name):
     return module
 
 
+def role_stops(run_step, role, ini, run_dir):
+    """(True, stderr) when run-step's role_sets stops (sys.exit) for @p role, else (False, stderr)."""
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            run_step.role_sets(role, ini, BIN, run_dir)
+            return False, err.getvalue()
+        except SystemExit:
+            return True, err.getvalue()
+
+
+def variant_case(study, source, path, changes):
+    """Write @p source (a case file) to @p path with {(section, key): value} set."""
+    with open(source) as f:
+        lines = f.readlines()
+    for (section, key), value in changes.items():
+        study.set_key(lines, section, key, value)
+    with open(path, "w") as f:
+        f.write("".join(lines))
+    return path
+
+
 def check_runtime_variants(tmp):
     """Every variant of the error-against-run-time study, applied to each test case's
     file as pipeline/study applies it, is a valid case for the FINESSE run (a dt_max
@@ -118,11 +140,8 @@ def check_runtime_variants(tmp):
     for mode in ("prescribed-free-edge", "free-edge-curve"):
         pfe = os.path.join(tmp, "pfe-" + mode)
         os.makedirs(pfe, exist_ok=True)
-        with open(os.path.join(ROOT, "configs", "tc3.ini")) as f:
-            lines = f.readlines()
-        study.set_key(lines, "pipeline", "finesse_chordae", mode)
-        with open(os.path.join(pfe, "case.ini"), "w") as f:
-            f.write("".join(lines))
+        variant_case(study, os.path.join(ROOT, "configs", "tc3.ini"), os.path.join(pfe, "case.ini"),
+                     {("pipeline", "finesse_chordae"): mode})
         err = io.StringIO()
         with contextlib.redirect_stderr(err):
             key = study.forward_key(ROOT, BIN, run_step.role_sets, pfe, "finesse")
@@ -149,12 +168,8 @@ def check_free_edge_curve_chain(tmp):
     os.makedirs(case_dir)
     os.makedirs(run_dir)
     study = load_script("study")
-    with open(os.path.join(ROOT, "configs", "tc3.ini")) as f:
-        lines = f.readlines()
-    study.set_key(lines, "pipeline", "finesse_chordae", "free-edge-curve")
-    ini = os.path.join(case_dir, "tc3fec.ini")
-    with open(ini, "w") as f:
-        f.write("".join(lines))
+    ini = variant_case(study, os.path.join(ROOT, "configs", "tc3.ini"), os.path.join(case_dir, "tc3fec.ini"),
+                       {("pipeline", "finesse_chordae"): "free-edge-curve"})
     info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), ini], capture_output=True, text=True)
     check(info.stdout.split()[5:] == ["yes"], "case-info free-edge-curve: %s (FREE_EDGE yes expected)" % info.stdout)
     r = make(os.path.join(tmp, "fec-runs"), "-n", "CASE=" + ini)
@@ -171,15 +186,9 @@ def check_free_edge_curve_chain(tmp):
     check(target[-len(expect):] == expect, "target role: %s, expected ... %s" % (target, expect))
     fe = run_step.role_sets("free-edge", ini, BIN, run_dir)
     check(fe == ["--systolic", sys_curve, "--systolic-commissures", sys_comm], "free-edge role: %s" % fe)
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err):
-        try:
-            run_step.role_sets("finesse", ini, BIN, run_dir)
-            stopped = False
-        except SystemExit:
-            stopped = True
-    check(stopped and "free_edge.vtkhdf" in err.getvalue(), "finesse role before free_edge.vtkhdf: stopped %s, %r"
-          % (stopped, err.getvalue()))
+    stopped, err = role_stops(run_step, "finesse", ini, run_dir)
+    check(stopped and "free_edge.vtkhdf" in err, "finesse role before free_edge.vtkhdf: stopped %s, %r"
+          % (stopped, err))
     with open(os.path.join(run_dir, "free_edge.vtkhdf"), "w") as f:
         f.write("stand-in")
     fin = run_step.role_sets("finesse", ini, BIN, run_dir)
@@ -187,30 +196,15 @@ def check_free_edge_curve_chain(tmp):
     check(fin[:2] == ["--free-edge", os.path.join(run_dir, "free_edge.vtkhdf")] and "chordae.enabled=no" in fin
           and "loads.prescribed_free_edge=yes" in fin and "cef_force" not in joined,
           "finesse role: %s" % fin)
-    with open(os.path.join(ROOT, "configs", "tc2.ini")) as f:
-        lines = f.readlines()
-    study.set_key(lines, "pipeline", "finesse_chordae", "free-edge-curve")
-    ini2 = os.path.join(case_dir, "tc2fec.ini")
-    with open(ini2, "w") as f:
-        f.write("".join(lines))
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err):
-        try:
-            run_step.role_sets("target", ini2, BIN, run_dir)
-            stopped = False
-        except SystemExit:
-            stopped = True
-    check(stopped and "one" in err.getvalue() and "free_edge" in err.getvalue(),
-          "two free-edge curves: stopped %s, %r" % (stopped, err.getvalue()))
+    ini2 = variant_case(study, os.path.join(ROOT, "configs", "tc2.ini"), os.path.join(case_dir, "tc2fec.ini"),
+                        {("pipeline", "finesse_chordae"): "free-edge-curve"})
+    stopped, err = role_stops(run_step, "target", ini2, run_dir)
+    check(stopped and "one" in err and "free_edge" in err, "two free-edge curves: stopped %s, %r" % (stopped, err))
     # A real case with a prescribed free edge: the same step from its own [case] curves
     # (no extra options), and its FINESSE runs read free_edge.vtkhdf; nothing else is set.
-    with open(os.path.join(ROOT, "pipeline", "cases", "texas-healthy", "case.ini")) as f:
-        lines = f.readlines()
-    study.set_key(lines, "loads", "prescribed_free_edge", "yes")
-    study.set_key(lines, "case", "systolic_free_edge", "free_edge_systole.mrk.json")
-    ini3 = os.path.join(case_dir, "realfe.ini")
-    with open(ini3, "w") as f:
-        f.write("".join(lines))
+    ini3 = variant_case(study, os.path.join(ROOT, "pipeline", "cases", "texas-healthy", "case.ini"),
+                        os.path.join(case_dir, "realfe.ini"),
+                        {("loads", "prescribed_free_edge"): "yes", ("case", "systolic_free_edge"): "fe_sys.mrk.json"})
     info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), ini3], capture_output=True, text=True)
     check(info.stdout.split()[1:2] + info.stdout.split()[5:] == ["real", "yes"],
           "case-info, real case with a prescribed free edge: %s" % info.stdout)
