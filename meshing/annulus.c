@@ -39,6 +39,7 @@
 #include "lofting.h"
 #include "log.h"
 #include "mesh.h"
+#include "surface_boundary.h"
 #include "surface_io.h"
 
 #include <jansson.h>
@@ -57,7 +58,7 @@ enum { MAX_SETS = 64 };
 
 typedef struct annulus_ctrl {
     const char *mesh, *output, *config;
-    const char *diastolic, *systolic, *commissures, *systolic_commissures;
+    const char *diastolic, *systolic, *commissures, *systolic_commissures, *from_target, *systolic_annulus;
     int n_sets;
     const char *sets[MAX_SETS];
     int verbosity, help, free_edge;
@@ -96,6 +97,12 @@ static void usage(FILE *stream)
             "                       annulus), curves [case] free_edge / systolic_free_edge, commissures\n"
             "                       free_edge_commissures / systolic_free_edge_commissures; output\n"
             "                       point array \"displacement\" (for finesse-forward --free-edge)\n"
+            "  --systolic-from-target T  with --free-edge: the systolic free edge is the boundary loop\n"
+            "                       of surface T farthest from the systolic annulus, the commissures\n"
+            "                       where it comes nearest it  default [case] target when [case]\n"
+            "                       systolic_free_edge_from_target is on\n"
+            "  --systolic-annulus F the systolic annulus for that   default [case] systolic_annulus\n"
+            "                       (or [case] annulus when [loads] annulus_motion is off)\n"
             "  -v, --verbose        more detail    -q, --quiet  errors only    -h, --help  this text\n"
             "Exit status: 0 done, 1 failure, 2 usage.\n");
 }
@@ -113,6 +120,8 @@ static int parse(int argc, char **argv, annulus_ctrl *c)
                             : !strcmp(a, "--systolic")             ? &c->systolic
                             : !strcmp(a, "--commissures")          ? &c->commissures
                             : !strcmp(a, "--systolic-commissures") ? &c->systolic_commissures
+                            : !strcmp(a, "--systolic-from-target") ? &c->from_target
+                            : !strcmp(a, "--systolic-annulus")     ? &c->systolic_annulus
                                                                    : NULL;
         if (slot)
             fin_cli_value(&cli, slot, " needs a value");
@@ -128,6 +137,8 @@ static int parse(int argc, char **argv, annulus_ctrl *c)
     c->verbosity = cli.verbosity;
     if (!c->help && (!c->mesh || !c->output))
         fin_cli_error(&cli, "--mesh and -o are required");
+    if (!c->help && (c->from_target || c->systolic_annulus) && !c->free_edge)
+        fin_cli_error(&cli, "--systolic-from-target and --systolic-annulus go with --free-edge");
     return fin_cli_status(&cli);
 }
 
@@ -142,6 +153,65 @@ static int pick(const char *option, const fin_config *cfg, int from_case, const 
     return from_case ? fin_config_file(cfg, "case", key, path) : FIN_OK;
 }
 
+/* The commissures of a free edge taken from the target are estimated (surface_boundary.h:
+ * where the free edge comes nearest the annulus), and so that the map pairs the same
+ * feature at both frames, the diastolic ones are estimated the same way: on the
+ * diastolic free edge resampled at the systolic loop's number of points, against the
+ * diastolic annulus ([case] annulus).  The given diastolic commissures @p sd are
+ * replaced by the estimates (projected back onto @p dia); how far they moved is
+ * reported, and warned about beyond a tenth of the mean distance between commissures. */
+static int estimate_diastolic_commissures(const fin_config *cfg, const annulus_ctrl *ctrl, const fin_curve *dia,
+                                          size_t m, double *sd, size_t nd, const char *pd)
+{
+    char *pa = NULL;
+    fin_curve *annulus = NULL, *dense = NULL;
+    double *est = fin_malloc(nd * sizeof *est), *pts = fin_malloc(3 * (m ? m : 1) * sizeof *pts);
+    int status = est && pts ? pick(NULL, cfg, ctrl->config != NULL, "annulus", &pa)
+                            : fin_error(FIN_ERR_MEMORY, "out of memory");
+    if (status == FIN_OK && !pa)
+        status = fin_error(FIN_ERR_USAGE, "a systolic free edge from the target needs the diastolic annulus "
+                                          "([case] annulus) to place the commissures the same way at both frames");
+    if (status == FIN_OK)
+        status = fin_curve_read(pa, 1, "diastolic annulus", &annulus, NULL);
+    double L = fin_curve_length(dia);
+    for (size_t i = 0; status == FIN_OK && i < m; i++)
+        fin_curve_point_at(dia, L * (double)i / (double)m, pts + 3 * i, NULL);
+    if (status == FIN_OK)
+        status = fin_curve_create(pts, m, 1, pd, &dense);
+    if (status == FIN_OK)
+        status = fin_curve_commissures_nearest_annulus(dense, annulus, nd, pd, est);
+    if (status != FIN_OK)
+        goto cleanup;
+    double worst = 0;
+    for (size_t k = 0; k < nd; k++) {
+        double x[3], s = 0, off = 0;
+        fin_curve_point_at(dense, est[k], x, NULL);
+        fin_curve_project(dia, x, &s, &off, NULL);
+        est[k] = s;
+    }
+    for (size_t j = 0; j < nd; j++) {
+        double best = HUGE_VAL;
+        for (size_t k = 0; k < nd; k++) {
+            double d = fmod(fabs(sd[j] - est[k]), L);
+            best = fmin(best, fmin(d, L - d));
+        }
+        worst = fmax(worst, best);
+    }
+    fin_info("commissures placed where the free edge comes nearest the annulus, at both frames: on %s within "
+             "%.2f mm (along the curve) of the given ones", pd, worst);
+    if (worst > 0.1 * L / (double)nd)
+        fin_warning("the commissure estimate lands %.2f mm from a given commissure on %s: the mapped free edge "
+                    "may slide by as much (give systolic_free_edge and its commissures instead)", worst, pd);
+    memcpy(sd, est, nd * sizeof *sd);
+cleanup:
+    fin_free(pa);
+    fin_free(est);
+    fin_free(pts);
+    fin_curve_destroy(&annulus);
+    fin_curve_destroy(&dense);
+    return status;
+}
+
 static int compare_double(const void *x, const void *y)
 {
     double a = *(const double *)x, b = *(const double *)y;
@@ -153,8 +223,9 @@ static int run(const annulus_ctrl *ctrl)
     int status = FIN_OK;
     double start = fin_wall_seconds();
     fin_config *cfg = NULL;
-    char *pd = NULL, *ps = NULL, *pc = NULL, *pcs = NULL;
-    fin_curve *dia = NULL, *sys = NULL;
+    char *pd = NULL, *ps = NULL, *pc = NULL, *pcs = NULL, *psa = NULL;
+    fin_curve *dia = NULL, *sys = NULL, *sys_annulus = NULL;
+    fin_mesh *target = NULL;
     fin_point_pool pool = {0}, pool_s = {0};
     fin_file_list list = {0}, list_s = {0};
     double *sd = NULL, *ss = NULL, *unused = NULL, *mags = NULL;
@@ -172,14 +243,25 @@ static int run(const annulus_ctrl *ctrl)
     FIN_TRY(pick(ctrl->systolic, cfg, ctrl->config != NULL, role->systolic, &ps));
     FIN_TRY(pick(ctrl->commissures, cfg, ctrl->config != NULL, role->commissures, &pc));
     FIN_TRY(pick(ctrl->systolic_commissures, cfg, ctrl->config != NULL, role->systolic_commissures, &pcs));
+    /* the systolic free edge from the target surface instead of a curve file */
+    int from_target = ctrl->free_edge && (ctrl->from_target ||
+                                          (ctrl->config && fin_config_bool(cfg, "case", "systolic_free_edge_from_target")));
+    if (from_target) {
+        fin_free(ps);
+        ps = NULL;
+        FIN_TRY(pick(ctrl->from_target, cfg, ctrl->config != NULL, "target", &ps));
+        FIN_TRY(pick(ctrl->systolic_annulus, cfg, ctrl->config != NULL, "systolic_annulus", &psa));
+        if (!psa && ctrl->config && !fin_config_bool(cfg, "loads", "annulus_motion")) /* a fixed annulus */
+            FIN_TRY(pick(NULL, cfg, 1, "annulus", &psa));
+        if (!ps || !psa)
+            FIN_TRY(fin_error(FIN_ERR_USAGE, "a systolic free edge from the target needs the target and the "
+                                             "systolic annulus (--systolic-from-target, --systolic-annulus or "
+                                             "[case] target, systolic_annulus)"));
+    }
     if (!pd || !ps)
         FIN_TRY(fin_error(FIN_ERR_USAGE, "need the diastolic and systolic %s curves (--diastolic, "
                                          "--systolic or [case] %s, %s)", what, role->curve, role->systolic));
     FIN_TRY(fin_curve_read(pd, 1, what_d, &dia, NULL));
-    /* Nodes are projected onto the diastolic curve only; the systolic one is evaluated
-     * at arc lengths, and a closed valve's systolic free edge touches itself. */
-    FIN_TRY(fin_curve_read_checked(ps, 1, !ctrl->free_edge, what_s, &sys, NULL));
-    FIN_TRY(fin_curves_check_direction(dia, sys, ps));
     if (pc) {
         FIN_TRY(fin_file_list_add(&list, pc));
         FIN_TRY(fin_point_pool_read(&list, &pool));
@@ -188,7 +270,25 @@ static int run(const annulus_ctrl *ctrl)
     ss = fin_malloc((nd ? nd : 1) * sizeof *ss);
     if (!ss)
         FIN_TRY(fin_error(FIN_ERR_MEMORY, "out of memory"));
-    if (nd && pcs) {
+    if (from_target) {
+        FIN_TRY(fin_curve_read(psa, 1, "systolic annulus", &sys_annulus, NULL));
+        FIN_TRY(fin_mesh_read(ps, &target));
+        FIN_TRY(fin_surface_free_edge(target, sys_annulus, dia, nd, ps, &sys, ss));
+        fin_info("systolic free edge from %s: its boundary loop of %zu vertices farthest from %s (%.3f mm)", ps,
+                 fin_curve_control_count(sys), psa, fin_curve_length(sys));
+        if (!nd)
+            FIN_TRY(fin_error(FIN_ERR_USAGE, "a systolic free edge from the target needs the free-edge commissures "
+                                             "([case] free_edge_commissures): the loop has no start to map from"));
+        FIN_TRY(estimate_diastolic_commissures(cfg, ctrl, dia, fin_curve_control_count(sys), sd, nd, pd));
+    } else {
+        /* Nodes are projected onto the diastolic curve only; the systolic one is evaluated
+         * at arc lengths, and a closed valve's systolic free edge touches itself. */
+        FIN_TRY(fin_curve_read_checked(ps, 1, !ctrl->free_edge, what_s, &sys, NULL));
+        FIN_TRY(fin_curves_check_direction(dia, sys, ps));
+    }
+    if (from_target) /* both sets of estimates ascend along their curves: pair them by order */
+        FIN_TRY(fin_commissures_order(dia, sd, NULL, sys, ss, NULL, nd, NULL));
+    else if (nd && pcs) {
         double *u2 = NULL;
         const char **l2 = NULL;
         size_t n2 = 0;
@@ -299,8 +399,11 @@ cleanup:
     fin_free(ps);
     fin_free(pc);
     fin_free(pcs);
+    fin_free(psa);
     fin_curve_destroy(&dia);
     fin_curve_destroy(&sys);
+    fin_curve_destroy(&sys_annulus);
+    fin_mesh_destroy(&target);
     fin_point_pool_clear(&pool);
     fin_point_pool_clear(&pool_s);
     fin_file_list_clear(&list);

@@ -18,7 +18,8 @@
 #   free_edge.vtkhdf        finesse-annulus --free-edge, when the FINESSE run follows a
 #                           free edge mapped from curves (pipeline/case-info FREE_EDGE):
 #                           synthetic, from the systolic curves the target step carries
-#                           from the truth; real, from [case] systolic_free_edge
+#                           from the truth; real, from [case] systolic_free_edge; either,
+#                           with [case] systolic_free_edge_from_target, from the target
 #   truth.vtkhdf            synthetic only: finesse-forward with the case's own settings
 #                           ([pipeline] truth_set on top)
 #   target.vtk              synthetic only: finesse-target of the truth (remeshed, optional
@@ -103,9 +104,10 @@ $(RUNS)/$(1)/truth.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_AN
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step forward_truth --role truth --config $$(PIPE_INI_$(1)) -- \
 	    $(BIN)/finesse-forward $$< -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
 
-# (the target step writes the synthetic systolic free-edge curves beside the target)
+# (the target step writes the synthetic systolic free-edge curves beside the target; and
+# with [case] systolic_free_edge_from_target the free edge is read off the target itself)
 $(RUNS)/$(1)/free_edge.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $(call pipe_bin,annulus) \
-    $$(if $$(PIPE_SYN_$(1)),$$(PIPE_TARGET_$(1)))
+    $$(PIPE_TARGET_$(1))
 	$$(if $(Q),@echo "  FREEEDGE $$@")
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step free_edge --role free-edge --config $$(PIPE_INI_$(1)) -- \
 	    $(BIN)/finesse-annulus --free-edge --mesh $$< -c $$(PIPE_INI_$(1)) -o $$@ -q

@@ -544,6 +544,79 @@ static void test_target_dense_curve(void)
                rc, out);
 }
 
+/* finesse-annulus --free-edge --systolic-from-target: the systolic free edge read off a
+ * target surface (its boundary loop farthest from the systolic annulus), commissures
+ * estimated where it comes nearest the annulus.  TC3 moved by similarity(): the target
+ * (not re-meshed) is the similarity image of the mesh, so its free-edge loop is the
+ * image of the mesh's free-edge polyline, and the nearest-annulus estimate commutes
+ * with the similarity (distances scale by 1.05): the free-edge nodes land on their
+ * images up to the difference between arc fractions along the case's 40-point spline
+ * and along the node polyline (bound 0.05 mm; 0.015 mm measured on the 2 mm mesh).
+ * The commissures are estimated the same way at both frames (so the similarity holds
+ * whatever the estimator's offset); on the diastolic frame the estimate lands within
+ * one free-edge element (1 mm) of the given commissures (0.63 mm measured: TC3's free
+ * edge comes nearest the annulus just beside them).  A target with one boundary loop
+ * (TC1's disc) is refused, nothing written; the option without --free-edge is a usage
+ * error. */
+static void test_free_edge_from_target(void)
+{
+    char dir[600], fwd[800], path[800], disp[800], sysann[800], src[800];
+    snprintf(dir, sizeof dir, "%s/tc3target", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(3, dir, "-q") == 0, "%s", out);
+    write_moved_forward(dir, 0, fwd, sizeof fwd);
+    int rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/target.vtk -q", test_bin_dir(), fwd, dir);
+    TEST_CHECK(rc == 0, "target exit %d: %s", rc, out);
+    snprintf(src, sizeof src, "%s/annulus.mrk.json", dir);
+    snprintf(sysann, sizeof sysann, "%s/annulus_systole.mrk.json", dir);
+    TEST_CHECK(write_similar_markup(src, sysann) == 0, "moved annulus %s", sysann);
+    snprintf(disp, sizeof disp, "%s/fe.vtkhdf", dir);
+    rc = test_run(out, sizeof out, "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf "
+                  "--systolic-from-target %s/target.vtk --systolic-annulus %s -o %s", test_bin_dir(), dir, dir, dir,
+                  sysann, disp);
+    const char *within = strstr(out, "mm (along the curve)");
+    while (within && within > out && within[-1] != 'n') /* back to "within " */
+        within--;
+    double moved = within ? atof(within + 1) : HUGE_VAL;
+    TEST_CHECK(rc == 0 && strstr(out, "boundary loop") && moved < 1.0,
+               "exit %d, diastolic estimate %.3g mm from the given commissures (bound 1 mm): %s", rc, moved, out);
+    fin_mesh *mesh = NULL;
+    if (rc == 0 && fin_mesh_read(disp, &mesh) == FIN_OK) {
+        const fin_array *u = fin_mesh_point_array(mesh, "displacement"), *fe = fin_mesh_point_array(mesh, "free_edge"),
+                        *ann = fin_mesh_point_array(mesh, "annulus");
+        double worst = 0;
+        size_t mapped = 0;
+        for (size_t i = 0; u && fe && ann && i < mesh->n_points; i++) {
+            if (!fe->ints[i] || ann->ints[i])
+                continue;
+            double y[3];
+            similarity(mesh->points + 3 * i, y);
+            mapped++;
+            for (int k = 0; k < 3; k++)
+                worst = fmax(worst, fabs(mesh->points[3 * i + k] + u->reals[3 * i + k] - y[k]));
+        }
+        TEST_CHECK(mapped > 10 && worst < 0.05, "%zu free-edge nodes within %.4f mm of their images (bound 0.05)",
+                   mapped, worst);
+        fin_mesh_destroy(&mesh);
+    }
+    /* a disc has one boundary loop: nothing to tell the free edge from the annulus by */
+    char disc[600];
+    snprintf(disc, sizeof disc, "%s/tc1disc", test_tmp_dir());
+    TEST_CHECK(synth_and_loft(1, disc, "-q") == 0, "%s", out);
+    write_moved_forward(disc, 1, fwd, sizeof fwd);
+    rc = test_run(out, sizeof out, "%s/finesse-target %s -o %s/target.vtk -q", test_bin_dir(), fwd, disc);
+    TEST_CHECK(rc == 0, "disc target exit %d: %s", rc, out);
+    snprintf(path, sizeof path, "%s/fe-disc.vtkhdf", dir);
+    rc = test_run(out, sizeof out, "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf "
+                  "--systolic-from-target %s/target.vtk --systolic-annulus %s -o %s", test_bin_dir(), dir, dir, disc,
+                  sysann, path);
+    TEST_CHECK(rc == 1 && strstr(out, "1 boundary loop") && strstr(out, "target.vtk") && !test_file_exists(path),
+               "one-loop target: exit %d, %s", rc, out);
+    /* the option without --free-edge is a usage error */
+    rc = test_run(out, sizeof out, "%s/finesse-annulus -c %s/case.ini --mesh %s/mesh.vtkhdf --systolic-from-target "
+                  "%s/target.vtk -o %s", test_bin_dir(), dir, dir, dir, path);
+    TEST_CHECK(rc == 2 && strstr(out, "--free-edge"), "option alone: exit %d, %s", rc, out);
+}
+
 /* finesse-target: re-meshed, noisy, with regions removed. */
 static void test_target(void)
 {
@@ -728,4 +801,5 @@ static void test_medial_and_refusal(void)
 TEST_MAIN(TEST(test_cases_end_to_end), TEST(test_medial_and_refusal), TEST(test_loft_bad_inputs), TEST(test_import_vtk),
           TEST(test_annulus_similarity_files), TEST(test_free_edge_similarity_files), TEST(test_target_free_edge_curve),
           TEST(test_target_dense_curve),
+          TEST(test_free_edge_from_target),
           TEST(test_target))

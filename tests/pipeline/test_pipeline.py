@@ -186,6 +186,11 @@ def check_free_edge_curve_chain(tmp):
     check(target[-len(expect):] == expect, "target role: %s, expected ... %s" % (target, expect))
     fe = run_step.role_sets("free-edge", ini, BIN, run_dir)
     check(fe == ["--systolic", sys_curve, "--systolic-commissures", sys_comm], "free-edge role: %s" % fe)
+    # with the systolic free edge read off the target, finesse-annulus needs no files
+    ini_t = variant_case(study, ini, os.path.join(case_dir, "tc3fet.ini"),
+                         {("case", "systolic_free_edge_from_target"): "yes"})
+    fe = run_step.role_sets("free-edge", ini_t, BIN, run_dir)
+    check(fe == [], "free-edge role, from the target: %s" % fe)
     stopped, err = role_stops(run_step, "finesse", ini, run_dir)
     check(stopped and "free_edge.vtkhdf" in err, "finesse role before free_edge.vtkhdf: stopped %s, %r"
           % (stopped, err))
