@@ -2,7 +2,7 @@
  *
  *     finesse-annulus --mesh MESH -o ANNULUS_DISP.vtkhdf [-c CASE.ini] [--set S.K=V]...
  *                     [--diastolic F] [--systolic F] [--commissures F] [--systolic-commissures F]
- *                     [--free-edge] [-v] [-q] [-h]
+ *                     [--free-edge [--systolic-from-target T] [--systolic-annulus F]] [-v] [-q] [-h]
  *
  * For every node with point array "annulus" = 1 (finesse-loft's tag): project
  * it onto the mid-diastolic annulus curve, take its arc-length position
@@ -20,6 +20,9 @@
  * array "displacement", the array finesse-forward and finesse-enforce read with
  * --free-edge FILE; metadata "free_edge".  A systolic free edge more than 8 % shorter than
  * the diastolic one gets a warning (the prescribed edge would crush the leaflets' edge).
+ * With --systolic-from-target ([case] systolic_free_edge_from_target) the systolic free
+ * edge is read off the target surface instead, and the commissures are placed on it and
+ * on the diastolic curve alike (surface_boundary.h).
  *
  * Files default, when a case config is given (-c), to its [case] annulus,
  * systolic_annulus, commissures and systolic_commissures.  Without systolic commissures, the
