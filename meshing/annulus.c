@@ -100,8 +100,8 @@ static void usage(FILE *stream)
             "                       annulus), curves [case] free_edge / systolic_free_edge, commissures\n"
             "                       free_edge_commissures / systolic_free_edge_commissures; output\n"
             "                       point array \"displacement\" (for finesse-forward --free-edge)\n"
-            "  --systolic-from-target T  with --free-edge: the systolic free edge is the boundary loop\n"
-            "                       of surface T farthest from the systolic annulus, the commissures\n"
+            "  --systolic-from-target T  with --free-edge: the systolic free edge is the longest boundary\n"
+            "                       loop of surface T besides the annulus's, the commissures\n"
             "                       where it comes nearest it  default [case] target when [case]\n"
             "                       systolic_free_edge_from_target is on\n"
             "  --systolic-annulus F the systolic annulus for that   default [case] systolic_annulus\n"
@@ -277,8 +277,9 @@ static int run(const annulus_ctrl *ctrl)
         FIN_TRY(fin_curve_read(psa, 1, "systolic annulus", &sys_annulus, NULL));
         FIN_TRY(fin_mesh_read(ps, &target));
         FIN_TRY(fin_surface_free_edge(target, sys_annulus, dia, nd, ps, &sys, ss));
-        fin_info("systolic free edge from %s: its boundary loop of %zu vertices farthest from %s (%.3f mm)", ps,
-                 fin_curve_control_count(sys), psa, fin_curve_length(sys));
+        fin_info("systolic free edge from %s: its longest boundary loop besides the one nearest %s, %zu vertices, "
+                 "%.3f mm", ps, psa,
+                 fin_curve_control_count(sys), fin_curve_length(sys));
         if (!nd)
             FIN_TRY(fin_error(FIN_ERR_USAGE, "a systolic free edge from the target needs the free-edge commissures "
                                              "([case] free_edge_commissures): the loop has no start to map from"));

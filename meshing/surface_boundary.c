@@ -191,8 +191,10 @@ int fin_surface_free_edge(const fin_mesh *surface, const fin_curve *annulus, con
                            loops.count == 1 ? "" : "s");
         goto cleanup;
     }
-    size_t best = 0;
-    double best_mean = -1;
+    /* the annulus loop lies nearest the annulus curve; the free edge is the longest of
+     * the others (a hole in a segmentation is a short loop, wherever it lies) */
+    size_t annulus_loop = 0, best = loops.count;
+    double nearest = HUGE_VAL, longest = -1;
     for (size_t k = 0; k < loops.count; k++) {
         double sum = 0;
         for (size_t i = loops.start[k]; i < loops.start[k + 1]; i++) {
@@ -201,9 +203,22 @@ int fin_surface_free_edge(const fin_mesh *surface, const fin_curve *annulus, con
             sum += d;
         }
         double mean = sum / (double)(loops.start[k + 1] - loops.start[k]);
-        if (mean > best_mean)
-            best_mean = mean, best = k;
+        if (mean < nearest)
+            nearest = mean, annulus_loop = k;
     }
+    for (size_t k = 0; k < loops.count; k++) {
+        double length = 0;
+        for (size_t i = loops.start[k]; k != annulus_loop && i < loops.start[k + 1]; i++) {
+            size_t j = i + 1 < loops.start[k + 1] ? i + 1 : loops.start[k];
+            length += sqrt(fin_geom_distance2(surface->points + 3 * loops.vertices[i],
+                                              surface->points + 3 * loops.vertices[j]));
+        }
+        if (k != annulus_loop && length > longest)
+            longest = length, best = k;
+    }
+    if (loops.count > 2)
+        fin_warning("%s: %zu boundary loops; the free edge is taken as the longest one besides the annulus's "
+                    "(%.1f mm), the other %zu (holes?) are ignored", where, loops.count, longest, loops.count - 2);
     size_t m = loops.start[best + 1] - loops.start[best];
     points = fin_malloc(3 * (m ? m : 1) * sizeof *points);
     if (!points) {

@@ -3,8 +3,9 @@
  * A mid-systolic leaflet surface segmented from an image (the target) is open
  * along the annulus and along the free edge: its boundary edges (edges of one
  * triangle or quad) form closed loops.  fin_surface_boundary_loops walks them;
- * fin_surface_free_edge takes the loop farthest from the systolic annulus curve
- * (by mean distance of its vertices) as the systolic free edge, runs it the way
+ * fin_surface_free_edge takes the loop nearest the systolic annulus curve (by mean
+ * distance of its vertices) as the annulus's and the longest of the others as the
+ * systolic free edge (a hole in a segmentation is a short loop), runs it the way
  * the diastolic free-edge curve runs (vector areas, lofting.h), and estimates
  * where the commissures sit on it: the free edge comes nearest the annulus at
  * the commissures (the seams between leaflets are its shortest reach), so the

@@ -555,9 +555,9 @@ static void test_target_dense_curve(void)
  * The commissures are estimated the same way at both frames (so the similarity holds
  * whatever the estimator's offset); on the diastolic frame the estimate lands within
  * one free-edge element (1 mm) of the given commissures (0.63 mm measured: TC3's free
- * edge comes nearest the annulus just beside them).  A target with one boundary loop
- * (TC1's disc) is refused, nothing written; the option without --free-edge is a usage
- * error. */
+ * edge comes nearest the annulus just beside them).  A hole in the target is a short
+ * third loop, warned about and ignored.  A target with one boundary loop (TC1's disc)
+ * is refused, nothing written; the option without --free-edge is a usage error. */
 static void test_free_edge_from_target(void)
 {
     char dir[600], fwd[800], path[800], disp[800], sysann[800], src[800];
@@ -598,6 +598,50 @@ static void test_free_edge_from_target(void)
                    mapped, worst);
         fin_mesh_destroy(&mesh);
     }
+    /* a hole in the target (one triangle away from every boundary) is a third, short
+     * loop: warned about and ignored, the mapped free edge unchanged (1e-12 mm) */
+    fin_mesh *tgt = NULL, *holed = NULL, *mesh0 = NULL, *with_hole = NULL;
+    snprintf(path, sizeof path, "%s/target.vtk", dir);
+    TEST_OK(fin_mesh_read(path, &tgt));
+    snprintf(path, sizeof path, "%s/mesh.vtkhdf", dir);
+    TEST_OK(fin_mesh_read(path, &mesh0));
+    const fin_array *fe0 = fin_mesh_point_array(mesh0, "free_edge"), *an0 = fin_mesh_point_array(mesh0, "annulus");
+    size_t hole = tgt->n_cells;
+    for (size_t c = tgt->n_cells / 2; c < tgt->n_cells && hole == tgt->n_cells; c++) {
+        const int64_t *ids = fin_mesh_cell_points(tgt, c);
+        int inner = 1;
+        for (size_t k = 0; k < fin_mesh_cell_size(tgt, c); k++) /* (unremeshed: the mesh's own node ids) */
+            inner = inner && !fe0->ints[ids[k]] && !an0->ints[ids[k]];
+        if (inner)
+            hole = c;
+    }
+    TEST_OK(fin_mesh_create(&holed));
+    TEST_OK(fin_mesh_set_points(holed, tgt->n_points, tgt->points));
+    for (size_t c = 0; c < tgt->n_cells; c++)
+        if (c != hole)
+            TEST_OK(fin_mesh_add_cell(holed, FIN_CELL_TRIANGLE, 3, fin_mesh_cell_points(tgt, c)));
+    snprintf(path, sizeof path, "%s/target-hole.vtk", dir);
+    TEST_OK(fin_mesh_write(holed, path, FIN_SPACE_LPS));
+    char disp2[800];
+    snprintf(disp2, sizeof disp2, "%s/fe-hole.vtkhdf", dir);
+    rc = test_run(out, sizeof out, "%s/finesse-annulus --free-edge -c %s/case.ini --mesh %s/mesh.vtkhdf "
+                  "--systolic-from-target %s --systolic-annulus %s -o %s", test_bin_dir(), dir, dir, path, sysann,
+                  disp2);
+    TEST_CHECK(hole < tgt->n_cells && rc == 0 && strstr(out, "3 boundary loops"), "holed target: exit %d, %s", rc,
+               out);
+    if (rc == 0 && fin_mesh_read(disp, &mesh) == FIN_OK && fin_mesh_read(disp2, &with_hole) == FIN_OK) {
+        const fin_array *u1 = fin_mesh_point_array(mesh, "displacement"),
+                        *u2 = fin_mesh_point_array(with_hole, "displacement");
+        double diff = 0;
+        for (size_t i = 0; u1 && u2 && i < 3 * mesh->n_points; i++)
+            diff = fmax(diff, fabs(u1->reals[i] - u2->reals[i]));
+        TEST_CHECK(u1 && u2 && diff < 1e-12, "free edge with a hole in the target moved by %.3g mm", diff);
+    }
+    fin_mesh_destroy(&mesh);
+    fin_mesh_destroy(&with_hole);
+    fin_mesh_destroy(&tgt);
+    fin_mesh_destroy(&holed);
+    fin_mesh_destroy(&mesh0);
     /* a disc has one boundary loop: nothing to tell the free edge from the annulus by */
     char disc[600];
     snprintf(disc, sizeof disc, "%s/tc1disc", test_tmp_dir());
