@@ -65,7 +65,7 @@ const fin_config_key fin_config_schema[] = {
      * the sources); configs/tc1.ini and tc2.ini set their own. */
     TEXT("case", "systolic_free_edge", "", "Mid-systolic free-edge curve (closed curve), for a prescribed free-edge motion from images (finesse-annulus --free-edge); empty: none."),
     TEXT("case", "systolic_free_edge_commissures", "", "Commissure points on the mid-systolic free edge (point list); empty: the systolic control points with the numbers of the diastolic control points the free-edge commissures sit on."),
-    BOOL("case", "systolic_free_edge_from_target", "no", "Take the mid-systolic free edge from the target surface instead of systolic_free_edge: its boundary loop farthest from systolic_annulus, the commissures where it comes nearest the annulus (finesse-annulus --free-edge)."),
+    BOOL("case", "systolic_free_edge_from_target", "no", "Take the mid-systolic free edge from the target surface instead of systolic_free_edge: its longest boundary loop besides the one nearest systolic_annulus, the commissures where it comes nearest the annulus (finesse-annulus --free-edge)."),
     TEXT("case", "systolic_commissures", "", "Commissure points on the mid-systolic annulus (point list); empty: the systolic control points with the numbers of the diastolic control points the commissures sit on."),
     TEXT("case", "chordae", "chordae.json", "Chordae of a synthetic truth run: free-edge insertion points, the papillary tip of each, rest lengths (JSON written by finesse-synth)."),
     INT("case", "curve_points", "40", "[3,10000]", "Control points per synthetic curve (per arc for tc2)."),
