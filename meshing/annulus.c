@@ -194,10 +194,9 @@ static int estimate_diastolic_commissures(const fin_config *cfg, const annulus_c
     }
     for (size_t j = 0; j < nd; j++) {
         double best = HUGE_VAL;
-        for (size_t k = 0; k < nd; k++) {
-            double d = fmod(fabs(sd[j] - est[k]), L);
-            best = fmin(best, fmin(d, L - d));
-        }
+        for (size_t k = 0; k < nd; k++)
+            best = fmin(best, fmin(fin_curve_forward_distance(dia, sd[j], est[k]),
+                                   fin_curve_forward_distance(dia, est[k], sd[j])));
         worst = fmax(worst, best);
     }
     fin_info("commissures placed where the free edge comes nearest the annulus, at both frames: on %s within "

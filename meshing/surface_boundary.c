@@ -84,11 +84,10 @@ cleanup:
     return status;
 }
 
-/* Shortest distance along a closed curve of length L between arc lengths a and b. */
-static double cyclic_gap(double a, double b, double L)
+/* Shortest distance along a closed curve between arc lengths a and b. */
+static double cyclic_gap(const fin_curve *curve, double a, double b)
 {
-    double d = fmod(fabs(a - b), L);
-    return d < L - d ? d : L - d;
+    return fmin(fin_curve_forward_distance(curve, a, b), fin_curve_forward_distance(curve, b, a));
 }
 
 /* Distance from the point at arc length s of @p curve to @p annulus. */
@@ -128,7 +127,7 @@ int fin_curve_commissures_nearest_annulus(const fin_curve *curve, const fin_curv
     for (size_t i = 0; i < m; i++) {
         int minimum = 1;
         for (size_t j = 0; j < m && minimum; j++)
-            if (j != i && cyclic_gap(s[i], s[j], L) < 0.5 * separation && (d[j] < d[i] || (d[j] == d[i] && j < i)))
+            if (j != i && cyclic_gap(curve, s[i], s[j]) < 0.5 * separation && (d[j] < d[i] || (d[j] == d[i] && j < i)))
                 minimum = 0;
         if (minimum)
             order[k++] = i;
@@ -144,7 +143,7 @@ int fin_curve_commissures_nearest_annulus(const fin_curve *curve, const fin_curv
     for (size_t a = 0; a < k && taken < n; a++) {
         int apart = 1;
         for (size_t b = 0; b < taken && apart; b++)
-            apart = cyclic_gap(s[order[a]], s_commissures[b], L) >= separation;
+            apart = cyclic_gap(curve, s[order[a]], s_commissures[b]) >= separation;
         if (apart)
             s_commissures[taken++] = s[order[a]];
     }
