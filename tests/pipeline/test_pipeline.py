@@ -137,6 +137,17 @@ def check_runtime_variants(tmp):
     # A prescribed-free-edge FINESSE run reads the truth's result (or the motion mapped
     # from curves) as well as settings: never shared, and asking for its key before that
     # file exists prints no error.
+    # The free-edge study's variants change the FINESSE run and the free-edge map only:
+    # their truth runs read the same settings, so the study runs the truth once.
+    keys = []
+    for k, (label, over) in enumerate(study.DISCRETE["free-edge"]):
+        d = os.path.join(tmp, "fe-study-%d" % k)
+        os.makedirs(d, exist_ok=True)
+        variant_case(study, os.path.join(ROOT, "configs", "tc3.ini"), os.path.join(d, "case.ini"),
+                     {tuple(dotted.split(".", 1)): value for dotted, value in over.items()})
+        keys.append(study.forward_key(ROOT, BIN, run_step.role_sets, d, "truth"))
+    check(len(keys) == 4 and keys[0] is not None and all(key == keys[0] for key in keys),
+          "free-edge study: the truth's settings differ between variants (%d variants)" % len(keys))
     for mode in ("prescribed-free-edge", "free-edge-curve"):
         pfe = os.path.join(tmp, "pfe-" + mode)
         os.makedirs(pfe, exist_ok=True)
