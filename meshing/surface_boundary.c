@@ -175,6 +175,48 @@ cleanup:
     return status;
 }
 
+/* Does @p loop run against @p diastolic_free_edge?  A closed valve's free edge folds into
+ * a star, and its vector area may point either way (the Texas healthy valve's did), but
+ * its commissures sit next to the annulus: with three or more, their order along the
+ * loop against their order along the annulus says which way it runs (the annulus, nearly
+ * planar, runs with or against the diastolic free edge by their vector areas).  With
+ * fewer, the loop's own vector area decides. */
+static int orientation(const fin_curve *loop, const fin_curve *annulus, const fin_curve *diastolic_free_edge,
+                       size_t n, const char *where, double *s_commissures, int *reverse)
+{
+    double a[3], b[3];
+    fin_curve_vector_area(diastolic_free_edge, b);
+    if (n < 3) {
+        fin_curve_vector_area(loop, a);
+        *reverse = fin_geom_dot(a, b) < 0;
+        return FIN_OK;
+    }
+    int status = fin_curve_commissures_nearest_annulus(loop, annulus, n, where, s_commissures);
+    if (status != FIN_OK)
+        return status;
+    size_t descents = 0;
+    double t_first = 0, t_prev = 0;
+    for (size_t k = 0; k <= n; k++) { /* the annulus positions of the commissures in loop order */
+        double x[3], t = 0, d = 0;
+        if (k < n) {
+            fin_curve_point_at(loop, s_commissures[k], x, NULL);
+            fin_curve_project(annulus, x, &t, &d, NULL);
+        } else
+            t = t_first;
+        if (k == 0)
+            t_first = t;
+        else
+            descents += t < t_prev;
+        t_prev = t;
+    }
+    if (descents != 1 && descents != n - 1)
+        return fin_error(FIN_ERR_INPUT, "%s: the commissures of its free-edge loop come in another order than "
+                         "along the annulus: cannot tell which way the loop runs", where);
+    fin_curve_vector_area(annulus, a);
+    *reverse = (descents == 1) != (fin_geom_dot(a, b) > 0);
+    return FIN_OK;
+}
+
 int fin_surface_free_edge(const fin_mesh *surface, const fin_curve *annulus, const fin_curve *diastolic_free_edge,
                           size_t n_commissures, const char *where, fin_curve **free_edge, double *s_commissures)
 {
@@ -185,9 +227,8 @@ int fin_surface_free_edge(const fin_mesh *surface, const fin_curve *annulus, con
         return status;
     double *points = NULL;
     if (loops.count < 2) {
-        status = fin_error(FIN_ERR_INPUT, "%s: %zu boundary loop%s; the free edge is told from the annulus by the "
-                           "loop farthest from the annulus, which needs at least 2", where, loops.count,
-                           loops.count == 1 ? "" : "s");
+        status = fin_error(FIN_ERR_INPUT, "%s: %zu boundary loop%s; a leaflet surface has at least 2, along the "
+                           "annulus and along the free edge", where, loops.count, loops.count == 1 ? "" : "s");
         goto cleanup;
     }
     /* the annulus loop lies nearest the annulus curve; the free edge is the longest of
@@ -229,10 +270,11 @@ int fin_surface_free_edge(const fin_mesh *surface, const fin_curve *annulus, con
     status = fin_curve_create(points, m, 1, where, free_edge);
     if (status != FIN_OK)
         goto cleanup;
-    double a[3], b[3];
-    fin_curve_vector_area(*free_edge, a);
-    fin_curve_vector_area(diastolic_free_edge, b);
-    if (fin_geom_dot(a, b) < 0) { /* walk it the other way */
+    int reverse = 0;
+    status = orientation(*free_edge, annulus, diastolic_free_edge, n_commissures, where, s_commissures, &reverse);
+    if (status != FIN_OK)
+        goto cleanup;
+    if (reverse) { /* walk it the other way */
         for (size_t i = 0; i < m / 2; i++)
             for (int c = 0; c < 3; c++) {
                 double t = points[3 * i + c];

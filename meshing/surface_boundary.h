@@ -6,7 +6,8 @@
  * fin_surface_free_edge takes the loop nearest the systolic annulus curve (by mean
  * distance of its vertices) as the annulus's and the longest of the others as the
  * systolic free edge (a hole in a segmentation is a short loop), runs it the way
- * the diastolic free-edge curve runs (vector areas, lofting.h), and estimates
+ * the diastolic free-edge curve runs (by the way its vertices' nearest annulus points
+ * go round: a closed valve's folded free edge has no reliable vector area), and estimates
  * where the commissures sit on it: the free edge comes nearest the annulus at
  * the commissures (the seams between leaflets are its shortest reach), so the
  * estimates are the deepest local minima of the distance to the annulus curve
@@ -41,7 +42,8 @@ void fin_boundary_loops_clear(fin_boundary_loops *loops);
  * The systolic free edge of @p surface (see the file comment) as a closed curve running
  * the way @p diastolic_free_edge does, and (when @p n_commissures > 0) the arc lengths
  * @p s_commissures (n values, along the returned curve, ascending) of the estimated
- * commissures.  @p annulus is the systolic annulus.  Errors: fewer than two boundary
+ * commissures.  @p annulus is the systolic annulus.  Errors: a loop that does not wind
+ * round the annulus (no direction to tell), fewer than two boundary
  * loops (nothing to tell the free edge from the annulus by), a loop of fewer than 3
  * vertices, fewer local minima than commissures.
  */
