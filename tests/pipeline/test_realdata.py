@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """tests/pipeline/test_realdata.py: the real-geometry case files (issue 7, "Real
-geometry"): pipeline/cases/texas-healthy and texas-diseased parse, their settings pass
+geometry"): pipeline/cases/texas-healthy, texas-diseased and texas-healthy-fe (the
+prescribed free edge read off the target) parse, their settings pass
 `finesse-settings check`, pipeline/case-info gives the facts the chain needs, and every
 file they name exists in ../shared/data/texas-trivalve-1.1 (Texas TriValve 1.1, CC-BY
 4.0, Mathur et al. 2022, Rausch lab; read in place, never copied).
@@ -19,7 +20,9 @@ BIN = os.environ.get("FINESSE_BIN", os.path.join(ROOT, "bin"))
 DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data", "texas-trivalve-1.1"))
 # case -> annulus motion: the healthy source moves its annulus (median 0.92 mm), the
 # diseased one holds it fixed (case.txt), so that case pins it
-CASES = {"texas-healthy": "yes", "texas-diseased": "no"}
+CASES = {"texas-healthy": "yes", "texas-diseased": "no", "texas-healthy-fe": "yes"}
+# case -> FREE_EDGE: texas-healthy-fe prescribes the free edge read off its target
+FREE_EDGE = {"texas-healthy-fe": "yes"}
 FILE_KEYS = ("mesh", "annulus", "free_edge", "commissures", "free_edge_commissures",
              "systolic_annulus", "target")
 failures = []
@@ -51,9 +54,10 @@ def main():
               "%s: pipeline/case-info failed: %s" % (name, info.stdout + info.stderr))
         if len(words) == 6:
             # NAME KIND ANNULUS TARGET INI FREE_EDGE: a real case named after its folder,
-            # with the CEF (no free edge mapped from curves)
-            check(words[:3] == [name, "real", annulus] and words[5] == "no",
-                  "%s: case-info says %s, expected '%s real %s ... no'" % (name, words, name, annulus))
+            # with the CEF or (FREE_EDGE yes) a prescribed free edge
+            fe = FREE_EDGE.get(name, "no")
+            check(words[:3] == [name, "real", annulus] and words[5] == fe,
+                  "%s: case-info says %s, expected '%s real %s ... %s'" % (name, words, name, annulus, fe))
         proc = subprocess.run([settings, "check", ini], capture_output=True, text=True)
         check(proc.returncode == 0, "%s: finesse-settings check failed: %s" % (name, proc.stderr))
         proc = subprocess.run([settings, "json", ini], capture_output=True, text=True)
@@ -65,7 +69,7 @@ def main():
         check(s["case"]["kind"] == "real", "%s: [case] kind is %r" % (name, s["case"]["kind"]))
         check("commissure" in s["enforce"]["omit_regions"],
               "%s: the commissures are not omitted (issue 7)" % name)
-        variant = name.split("-", 1)[1]
+        variant = name.split("-")[1]  # the data folder: healthy or diseased
         for key in FILE_KEYS:
             value = s["case"][key]
             path = os.path.normpath(os.path.join(folder, value))
