@@ -286,7 +286,8 @@ int fin_surface_free_edge(const fin_mesh *surface, const fin_curve *annulus, con
         if (status != FIN_OK)
             goto cleanup;
     }
-    if (n_commissures > 0)
+    /* (with three or more, orientation() placed them already, on the loop as walked) */
+    if (n_commissures > 0 && (n_commissures < 3 || reverse))
         status = fin_curve_commissures_nearest_annulus(*free_edge, annulus, n_commissures, where, s_commissures);
 cleanup:
     if (status != FIN_OK)
