@@ -146,6 +146,15 @@ int fin_mesh_triangulate(const fin_mesh *mesh, int64_t **triangles, size_t *n_tr
 /** Current positions x = X + displacement (3*n_points, fin_free it); X if no "displacement". */
 int fin_mesh_current_points(const fin_mesh *mesh, double **xyz);
 
+/**
+ * Each node's share of its cells' area at positions @p x (3*n_points, mm;
+ * NULL: the mesh's points) into @p area (n_points, mm^2): 1/m of each cell of
+ * m >= 3 nodes it belongs to, a cell's area that of its triangle fan from its
+ * first node (a quad: its two triangles over the 0-2 diagonal).  Lines and
+ * vertices have no area.  Returns the total area.
+ */
+double fin_mesh_node_areas(const fin_mesh *mesh, const double *x, double *area);
+
 /** Set metadata[key] = value (steals the reference to @p value). */
 int fin_mesh_set_metadata(fin_mesh *mesh, const char *key, json_t *value);
 

@@ -35,8 +35,10 @@
 #include "stats.h"
 #include "surface_io.h"
 
+#include <math.h>
 #include <omp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PROGRAM "finesse-bldm"
@@ -53,6 +55,7 @@ typedef struct bldm_ctrl {
     struct {
         enum fin_region_rule rule;
     } region_rule;      /**< --region-rule any|all */
+    double coverage_distance; /**< --coverage-distance (mm) */
     int verbosity;
     int help;
 } bldm_ctrl;
@@ -61,7 +64,7 @@ static void usage(FILE *stream)
 {
     fprintf(stream,
             "usage: " PROGRAM " FE TARGET -o OUT.vtkhdf [--json SUMMARY.json] [--region-rule any|all]\n"
-            "                    [-v] [-q] [-h]\n"
+            "                    [--coverage-distance D] [-v] [-q] [-h]\n"
             "\n"
             "Bidirectional local distance measure (BLDM, FINESSE paper Appendix A) of the FE\n"
             "surface to the target surface, and point-to-surface distances both ways.\n"
@@ -72,6 +75,8 @@ static void usage(FILE *stream)
             "  --json SUMMARY   statistics (median, q25, q75, p95, max, mean) overall and per\n"
             "                   region (cell tags leaflet, belly, commissure, coaptation)\n"
             "  --region-rule R  a node is in a region if any (default) or all of its cells are\n"
+            "  --coverage-distance D  a target point within D mm of the FE surface is covered\n"
+            "                   (summary \"areas\"; default 0.5 mm, about a 3D echo voxel)\n"
             "  -v, --verbose more detail    -q, --quiet  errors only    -h, --help  this text\n"
             "Exit status: 0 done, 1 failure, 2 usage.\n");
 }
@@ -84,7 +89,17 @@ static int parse(int argc, char **argv, bldm_ctrl *ctrl)
         if (fin_cli_standard(&cli, arg) ||
             fin_metrics_option(&cli, arg, &ctrl->output.path, &ctrl->json.path, &ctrl->region_rule.rule))
             continue;
-        else if (fin_cli_is_option(arg))
+        else if (!strcmp(arg, "--coverage-distance")) {
+            const char *v = NULL;
+            if (!fin_cli_value(&cli, &v, " needs a length in mm"))
+                continue;
+            char *end = NULL;
+            ctrl->coverage_distance = strtod(v, &end);
+            if (end && (!strcmp(end, "mm") || !strcmp(end, " mm")))
+                end += strlen(end);
+            if (!end || *end || !(ctrl->coverage_distance > 0) || !isfinite(ctrl->coverage_distance))
+                fin_cli_error(&cli, "--coverage-distance: '%s' is not a length > 0 in mm", v);
+        } else if (fin_cli_is_option(arg))
             fin_cli_unknown(&cli, arg);
         else
             fin_cli_positional(&cli, arg, 2, "FE and TARGET");
@@ -110,8 +125,55 @@ static int add_node_stats(json_t *parent, const fin_bldm_result *r, const unsign
     return FIN_OK;
 }
 
-static int build_summary(const bldm_ctrl *ctrl, const fin_mesh *fe, const fin_mesh *target,
-                         const fin_bldm_result *r, int fe_moved, int target_moved, json_t **out)
+/* Summary "areas": what BLDM (FE nodes to the target) cannot see.  A target
+ * larger than the FE surface, or a part of it no FE point comes near, leaves
+ * BLDM small while the leaflets do not fill the image's shape: the share of the
+ * target's area whose vertices lie within the coverage distance of the FE
+ * surface (each vertex weighted by its share of its cells' area,
+ * fin_mesh_node_areas), and the areas themselves.  With a displaced FE surface
+ * (X + u) the target's area over the FE's reference area is the mean area
+ * stretch the image implies, to compare with the FE's own. */
+static int add_areas(json_t *s, const bldm_ctrl *ctrl, const fin_mesh *fe, const double *fe_x,
+                     const fin_mesh *target, const double *target_x, const fin_bldm_result *r, int fe_moved)
+{
+    double *w = fin_malloc((target->n_points > fe->n_points ? target->n_points : fe->n_points) * sizeof *w + 1);
+    if (!w)
+        return fin_error(FIN_ERR_MEMORY, "out of memory (areas)");
+    double fe_area = fin_mesh_node_areas(fe, fe_x, w);
+    double fe_reference = fin_mesh_node_areas(fe, NULL, w);
+    double target_area = fin_mesh_node_areas(target, target_x, w), covered = 0.0, used = 0.0;
+    for (size_t j = 0; j < target->n_points; j++) {
+        if (!r->target_used[j])
+            continue;
+        used += w[j];
+        if (r->distance_to_fe[j] <= ctrl->coverage_distance)
+            covered += w[j];
+    }
+    fin_free(w);
+    double fraction = used > 0.0 ? covered / used : 0.0;
+    json_t *a = json_object();
+    json_object_set_new(a, "fe", json_real(fe_area));
+    json_object_set_new(a, "target", json_real(target_area));
+    json_object_set_new(a, "fe_over_target", json_real(target_area > 0.0 ? fe_area / target_area : 0.0));
+    if (fe_moved && fe_reference > 0.0) {
+        json_object_set_new(a, "fe_reference", json_real(fe_reference));
+        json_object_set_new(a, "fe_stretch", json_real(fe_area / fe_reference));
+        json_object_set_new(a, "target_over_fe_reference", json_real(target_area / fe_reference));
+    }
+    json_object_set_new(a, "coverage_distance", json_real(ctrl->coverage_distance));
+    json_object_set_new(a, "target_covered", json_real(fraction));
+    json_object_set_new(s, "areas", a);
+    if (fraction < 0.9)
+        fin_warning("%s: only %.0f %% of the target's area lies within %g mm of the FE surface %s: BLDM (from "
+                    "the FE nodes) does not see the rest; the FE surface is %.3g of the target's area",
+                    ctrl->target, 100.0 * fraction, ctrl->coverage_distance, ctrl->fe,
+                    target_area > 0.0 ? fe_area / target_area : 0.0);
+    return FIN_OK;
+}
+
+static int build_summary(const bldm_ctrl *ctrl, const fin_mesh *fe, const double *fe_x, const fin_mesh *target,
+                         const double *target_x, const fin_bldm_result *r, int fe_moved, int target_moved,
+                         json_t **out)
 {
     int status = FIN_OK;
     fin_metrics_region *regions = NULL;
@@ -126,6 +188,7 @@ static int build_summary(const bldm_ctrl *ctrl, const fin_mesh *fe, const fin_me
     json_t *distance = json_object_get(s, "distance");
     FIN_TRY(fin_metrics_add_stats(distance, "target_to_fe", r->distance_to_fe, r->n_target, r->target_used));
     json_object_set_new(s, "hausdorff", json_real(r->hausdorff));
+    FIN_TRY(add_areas(s, ctrl, fe, fe_x, target, target_x, r, fe_moved));
     FIN_TRY(fin_metrics_regions(fe, &regions, &n_regions));
     mask = fin_malloc(fe->n_points ? fe->n_points : 1);
     if (!mask) {
@@ -218,7 +281,7 @@ static int run(const bldm_ctrl *ctrl)
     FIN_TRY(fin_mesh_set_points(out, fe->n_points, fe_x));
     fin_mesh_remove_point_array(out, "displacement");
     FIN_TRY(add_result_arrays(out, &r));
-    FIN_TRY(build_summary(ctrl, fe, target, &r, fe_moved, target_moved, &summary));
+    FIN_TRY(build_summary(ctrl, fe, fe_x, target, target_x, &r, fe_moved, target_moved, &summary));
     double total_s = fin_metrics_seconds() - start;
     json_t *timing = json_pack("{s:f, s:f, s:f, s:f, s:i}", "read_s", read_s, "compute_s", r.wall_s,
                                "compute_cpu_s", r.cpu_s, "wall_s", total_s, "threads", omp_get_max_threads());
@@ -247,6 +310,7 @@ int main(int argc, char **argv)
 {
     bldm_ctrl ctrl = {0};
     ctrl.verbosity = FIN_NORMAL;
+    ctrl.coverage_distance = 0.5;
     ctrl.region_rule.rule = FIN_REGION_ANY;
     fin_log_init(PROGRAM);
     int status = parse(argc, argv, &ctrl);

@@ -268,4 +268,58 @@ static void test_strain_stage(void)
     TEST_RUN_EXPECT(out, sizeof out, 0, "usage", "%s/finesse-strain -h", bin);
 }
 
-TEST_MAIN(TEST(test_bldm_stage), TEST(test_bldm_stage_real_valve), TEST(test_strain_stage))
+/* The summary's "areas" (what BLDM cannot see).  FE: the 9 x 9 mm grid of unit
+ * quads stretched by 1.2 along x (u = 0.2 x), area 81 x 1.2 = 97.2 mm^2.
+ * Target: the grid stretched by 2.4 along x (194.4 mm^2), so the FE covers its
+ * columns x = 0, 2.4, ..., 9.6 (inside the FE's x <= 10.8: distance 0) and not
+ * x = 12 and beyond (distance >= 1.2 mm).  With vertex weights the share of
+ * the cells' area (half for the boundary columns), the covered share at 0.5 mm
+ * is (0.5 + 4) / 9 = 1/2 exactly, at 2 mm (0.5 + 5) / 9. */
+static void test_bldm_stage_areas(void)
+{
+    const char *dir = test_tmp_dir(), *bin = test_bin_dir();
+    char fe_path[512], target_path[512], result[512], summary[512];
+    snprintf(fe_path, sizeof fe_path, "%s/area-fe.vtkhdf", dir);
+    snprintf(target_path, sizeof target_path, "%s/area-target.vtk", dir);
+    snprintf(result, sizeof result, "%s/area-bldm.vtkhdf", dir);
+    snprintf(summary, sizeof summary, "%s/area-bldm.json", dir);
+    fin_mesh *fe = grid(10, 1, 0), *target = grid(10, 0, 0);
+    fin_array *u;
+    TEST_OK(fin_mesh_add_point_array(fe, "displacement", FIN_ARRAY_REAL, 3, &u));
+    for (size_t i = 0; i < fe->n_points; i++)
+        u->reals[3 * i] = 0.2 * fe->points[3 * i];
+    for (size_t i = 0; i < target->n_points; i++)
+        target->points[3 * i] *= 2.4;
+    TEST_OK(fin_mesh_write(fe, fe_path, FIN_SPACE_LPS));
+    TEST_OK(fin_mesh_write(target, target_path, FIN_SPACE_LPS));
+    fin_mesh_destroy(&fe);
+    fin_mesh_destroy(&target);
+    int rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s -o %s --json %s", bin, fe_path, target_path, result,
+                      summary);
+    TEST_CHECK(rc == 0, "finesse-bldm exit %d: %s", rc, out);
+    TEST_CHECK(strstr(out, "only 50 %") != NULL, "no warning that half the target is not covered: %s", out);
+    json_error_t error;
+    json_t *j = json_load_file(summary, 0, &error);
+    TEST_CHECK(j, "summary parses: %s", error.text);
+    /* areas of flat grids: exact to round-off */
+    TEST_CLOSE(number(j, "areas/fe"), 97.2, 0, 1e-12, "FE area 81 x 1.2");
+    TEST_CLOSE(number(j, "areas/fe_reference"), 81.0, 0, 1e-12, "FE reference area");
+    TEST_CLOSE(number(j, "areas/fe_stretch"), 1.2, 0, 1e-12, "FE area stretch");
+    TEST_CLOSE(number(j, "areas/target"), 194.4, 0, 1e-12, "target area 81 x 2.4");
+    TEST_CLOSE(number(j, "areas/fe_over_target"), 0.5, 0, 1e-12, "FE over target");
+    TEST_CLOSE(number(j, "areas/target_over_fe_reference"), 2.4, 0, 1e-12, "target over FE reference");
+    TEST_CLOSE(number(j, "areas/target_covered"), 0.5, 0, 1e-12, "covered share at 0.5 mm: (0.5 + 4) / 9");
+    json_decref(j);
+    rc = test_run(out, sizeof out, "%s/finesse-bldm %s %s -o %s --json %s -q --coverage-distance 2mm", bin, fe_path,
+                  target_path, result, summary);
+    TEST_CHECK(rc == 0, "finesse-bldm --coverage-distance 2mm exit %d: %s", rc, out);
+    j = json_load_file(summary, 0, &error);
+    TEST_CHECK(j, "summary parses: %s", error.text);
+    TEST_CLOSE(number(j, "areas/target_covered"), 5.5 / 9.0, 0, 1e-12, "covered share at 2 mm: (0.5 + 5) / 9");
+    TEST_CLOSE(number(j, "areas/coverage_distance"), 2.0, 0, 0, "coverage distance recorded");
+    json_decref(j);
+    TEST_RUN_EXPECT(out, sizeof out, 2, "--coverage-distance", "%s/finesse-bldm %s %s -o %s --coverage-distance -1",
+                    bin, fe_path, target_path, result);
+}
+
+TEST_MAIN(TEST(test_bldm_stage), TEST(test_bldm_stage_areas), TEST(test_bldm_stage_real_valve), TEST(test_strain_stage))

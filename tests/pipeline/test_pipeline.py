@@ -260,6 +260,9 @@ def main():
             check(isinstance(s["strain_error"][k], float), "summary strain_error.%s missing" % k)
         b = json.load(open(os.path.join(d, "bldm.json")))
         check(s["bldm"]["median"] == b["bldm"]["median"], "summary bldm.median differs from bldm.json")
+        check(s["bldm"].get("target_covered") == b["areas"]["target_covered"]
+              and isinstance(s["bldm"].get("area_fe_over_target"), float),
+              "summary bldm.target_covered / area_fe_over_target missing or not bldm.json's")
         e = json.load(open(os.path.join(d, "strain.json")))
         check(s["strain_error"]["median_abs"] == e["error"]["median_abs"], "strain_error.median_abs differs")
         check(s["status"] == "ok", "status %r" % s["status"])
@@ -283,13 +286,17 @@ def main():
             faces = sj["upstream"]["enforce"]["faces_enforced"]
             sj["upstream"]["enforce"]["points_without_hit"] = 2 * faces + 1  # just over half of 4 per face
             json.dump(sj, open(os.path.join(w, "strain.json"), "w"))
+            bj = json.load(open(os.path.join(w, "bldm.json")))
+            bj["areas"]["target_covered"] = 0.6  # 60 % of the target within 0.5 mm
+            json.dump(bj, open(os.path.join(w, "bldm.json"), "w"))
             r = subprocess.run(["pipeline/summary", w, "--name", "tiny-warn", "--kind", "real", "--enforce", "yes",
                                 "--result", "enforced", "-o", os.path.join(w, "summary.json")],
                                capture_output=True, text=True, env=clean_env())
             sw = json.load(open(os.path.join(w, "summary.json"))) if r.returncode == 0 else {}
             check(sw.get("status") == "ok" and sw.get("warnings") ==
                   ["augmented Lagrangian not converged (max_augmentations reached)",
-                   "%d of %d enforced points found no target within the search radius" % (2 * faces + 1, 4 * faces)]
+                   "%d of %d enforced points found no target within the search radius" % (2 * faces + 1, 4 * faces),
+                   "the result covers only 60 % of the target's area within 0.5 mm"]
                   and "warning:" in r.stdout,
                   "AL not converged: status %r, warnings %r, output %r" % (sw.get("status"), sw.get("warnings"),
                                                                          r.stdout + r.stderr))
