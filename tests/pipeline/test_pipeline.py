@@ -339,6 +339,8 @@ def main():
         check(br.get("status") == "failed" and br.get("failed_step") == "synth" and "radius" in br.get("reason", ""),
               "nightly: broken case row %s" % br)
         check(float(rows["tiny"]["bldm_median"]) == s["bldm"]["median"], "nightly BLDM differs from summary")
+        check(float(rows["tiny"]["target_covered"]) == s["bldm"]["target_covered"],
+              "nightly target_covered differs from summary")
         md = open(os.path.join(runs, "nightly", "summary.md")).read()
         check("**failed**" in md and "e1.png" in md, "summary.md lacks the failure or the thumbnails")
         check(br.get("wall_s", "") != "" and float(br["wall_s"]) >= 0.0, "nightly: no wall time for the failed case")
