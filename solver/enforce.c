@@ -41,6 +41,7 @@
  */
 #include "cli.h"
 #include "config.h"
+#include "edge_slide.h"
 #include "enforcement.h"
 #include "log.h"
 #include "mesh.h"
@@ -153,6 +154,7 @@ static int run(const enforce_ctrl *c)
     fin_mesh *forward = NULL, *out = NULL;
     fin_model *model = NULL;
     fin_enforcement *enforcement = NULL;
+    fin_edge_slide *slide = NULL;
     fin_newton_result result;
     fin_setup_info setup;
     double *saved_state = NULL, *saved_alpha = NULL, *saved_lambda = NULL;
@@ -195,6 +197,18 @@ static int run(const enforce_ctrl *c)
                                    fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));
     FIN_TRY(fin_model_add_hook(model, fin_enforcement_assemble, enforcement, 1));
     fin_model_set_hook_pairing(model, fin_enforcement_switches, fin_enforcement_freeze);
+    if (strcmp(fin_config_string(cfg, "enforce", "free_edge"), "slide") == 0) {
+        if (setup.free_edge_prescribed == 0)
+            fin_warning("[enforce] free_edge = slide: the free edge is not prescribed ([loads] "
+                        "prescribed_free_edge = no): nothing slides");
+        else {
+            FIN_TRY(fin_edge_slide_create(model, forward, enforcement->penalty,
+                                          fin_config_real(cfg, "enforce", "free_edge_penalty_scale"), &slide));
+            FIN_TRY(fin_model_add_hook(model, fin_edge_slide_assemble, slide, 0));
+            fin_info("sliding free edge: %zu nodes held on the prescribed edge's curve (%zu segments), free "
+                     "to move along it", slide->n_nodes, slide->n_segments);
+        }
+    }
     model->hold_loads = 1;
     FIN_TRY(fin_model_finalize(model));
 
@@ -422,6 +436,19 @@ static int run(const enforce_ctrl *c)
     json_object_set_new(meta, "al_last_change", json_real(last_change));
     json_object_set_new(meta, "al_stop", json_string(al_stop));
     json_object_set_new(meta, "gap_rms", json_real(fin_enforcement_gap_rms(enforcement)));
+    if (slide) {
+        double d_median = 0.0, d_max = 0.0, moved_median = 0.0, moved_max = 0.0;
+        fin_edge_slide_stats(slide, model, model->state, &d_median, &d_max, &moved_median, &moved_max);
+        json_t *fe = json_object();
+        json_object_set_new(fe, "nodes", json_integer((json_int_t)slide->n_nodes));
+        json_object_set_new(fe, "distance_to_curve_median", json_real(d_median));
+        json_object_set_new(fe, "distance_to_curve_max", json_real(d_max));
+        json_object_set_new(fe, "moved_median", json_real(moved_median));
+        json_object_set_new(fe, "moved_max", json_real(moved_max));
+        json_object_set_new(meta, "free_edge_slide", fe);
+        fin_info("sliding free edge: moved median %.4g mm (max %.4g) from the prescribed places, %.3g mm (max "
+                 "%.3g) from the curve", moved_median, moved_max, d_median, d_max);
+    }
     json_object_set_new(meta, "augmentation_history", passes);
     passes = NULL;
     json_object_set_new(meta, "totals", totals);
@@ -456,6 +483,7 @@ cleanup:
     fin_free(omitted);
     fin_newton_result_free(&result);
     fin_enforcement_destroy(&enforcement);
+    fin_edge_slide_destroy(&slide);
     fin_model_destroy(&model);
     fin_mesh_destroy(&out);
     fin_mesh_destroy(&forward);

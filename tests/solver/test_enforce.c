@@ -688,9 +688,127 @@ static void test_enforce_bad_settings(void)
     TEST_CHECK(rc == 0 && strstr(log, "usage"), "-h: exit %d: %s", rc, log);
 }
 
+/* (k) [enforce] free_edge = slide.  A plate whose free edge (top row, y = L) is
+ * prescribed at rest while the other three sides (the annulus) are moved by
+ * d along x: held, the top row of faces is sheared by d / h; let slide, the
+ * edge's nodes are free along the curve through their prescribed places --
+ * the line y = L from the moved corners' x = d to L + d -- and the plate
+ * translates rigidly by d, which meets every constraint (annulus, the curve,
+ * the target plane z = 0 through the plate) with no strain: the closed form
+ * is u = (d, 0, 0) everywhere and E = 0. */
+static int slide_files(const char *dir, double d, char *forward, char *annulus, char *free_edge, char *target)
+{
+    fin_mesh *mesh = NULL;
+    int status = test_mesh_strip(PLATE_L, PLATE_L, PLATE_N, PLATE_N, &mesh);
+    fin_array *an = NULL, *fe = NULL, *u = NULL;
+    if (!status)
+        status = fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an);
+    if (!status)
+        status = fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe);
+    if (!status)
+        status = fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u);
+    for (size_t a = 0; !status && a < mesh->n_points; a++) {
+        double x = mesh->points[3 * a], y = mesh->points[3 * a + 1];
+        an->ints[a] = x < 1e-9 || y < 1e-9 || x > PLATE_L - 1e-9;
+        fe->ints[a] = y > PLATE_L - 1e-9;
+        /* the forward state: everything moved by d but the free edge between the corners */
+        u->reals[3 * a] = fe->ints[a] && !an->ints[a] ? 0.0 : d;
+        u->reals[3 * a + 1] = u->reals[3 * a + 2] = 0.0;
+    }
+    snprintf(forward, 512, "%s/slide-forward.vtkhdf", dir);
+    if (!status)
+        status = fin_mesh_write(mesh, forward, FIN_SPACE_LPS);
+    /* the annulus file: d along x on every node (only the annulus's are read) */
+    for (size_t a = 0; !status && a < mesh->n_points; a++)
+        u->reals[3 * a] = d;
+    snprintf(annulus, 512, "%s/slide-annulus.vtkhdf", dir);
+    if (!status)
+        status = fin_mesh_write(mesh, annulus, FIN_SPACE_LPS);
+    /* the free-edge file: the edge prescribed at rest */
+    memset(u->reals, 0, 3 * mesh->n_points * sizeof *u->reals);
+    snprintf(free_edge, 512, "%s/slide-free-edge.vtkhdf", dir);
+    if (!status)
+        status = fin_mesh_write(mesh, free_edge, FIN_SPACE_LPS);
+    fin_mesh_destroy(&mesh);
+    snprintf(target, 512, "%s/slide-plane.stl", dir);
+    if (!status)
+        status = write_target(target, -2.0, 12.0, 0.0, 7, 0);
+    return status;
+}
+
+static double largest_abs_cell(const fin_mesh *m, const char *name)
+{
+    const fin_array *a = fin_mesh_cell_array(m, name);
+    double worst = a ? 0.0 : (double)INFINITY;
+    for (size_t e = 0; a && e < m->n_cells; e++)
+        worst = fmax(worst, fabs(a->reals[e]));
+    return worst;
+}
+
+static void test_enforce_sliding_free_edge(void)
+{
+    const char *dir = test_tmp_dir();
+    const double d = 0.5;
+    char forward[512], annulus[512], free_edge[512], target[512], ini[512], out[512], log[8192], sets[1600];
+    TEST_OK(slide_files(dir, d, forward, annulus, free_edge, target));
+    snprintf(ini, sizeof ini, "%s/case.ini", dir);
+    write_text(ini, plate_case);
+    double e1[2];
+    for (int slide = 0; slide <= 1; slide++) {
+        snprintf(out, sizeof out, "%s/slide%d.vtkhdf", dir, slide);
+        snprintf(sets, sizeof sets,
+                 "--annulus %s --free-edge %s --set loads.annulus_motion=yes --set loads.prescribed_free_edge=yes "
+                 "--set enforce.augmented=no --set enforce.free_edge=%s",
+                 annulus, free_edge, slide ? "slide" : "held");
+        int rc = run_enforce(log, sizeof log, forward, target, ini, out, sets);
+        TEST_CHECK(rc == 0, "free_edge %s: exit %d: %s", slide ? "slide" : "held", rc, log);
+        fin_mesh *m = NULL;
+        TEST_OK(read_result(out, &m));
+        e1[slide] = fmax(largest_abs_cell(m, "E1"), largest_abs_cell(m, "E2"));
+        if (getenv("TEST_ENFORCE_PROBE"))
+            fprintf(stderr, "free_edge %s: largest |E| %.6g\n%s\n", slide ? "slide" : "held", e1[slide], log);
+        const fin_array *u = point_array(m, "displacement");
+        TEST_CHECK(u != NULL, "no displacement");
+        json_t *fe = json_object_get(json_object_get(m->metadata, "enforce"), "free_edge_slide");
+        if (slide && u) {
+            /* every node, the released edge's too, moved by (d, 0, 0): to the Newton
+             * tolerance of the state (dtol, relative to the displacement d) */
+            double worst = 0.0;
+            for (size_t a = 0; a < m->n_points; a++)
+                worst = fmax(worst, fabs(u->reals[3 * a] - d) + fabs(u->reals[3 * a + 1]) +
+                                        fabs(u->reals[3 * a + 2]));
+            TEST_CHECK(worst < 1e-4, "slide: largest departure from the rigid translation %.3g mm", worst);
+            TEST_CHECK(fe != NULL, "slide: no free_edge_slide in the metadata");
+            TEST_CLOSE(json_real_value(json_object_get(fe, "moved_median")), d, 1e-4, 0.0,
+                       "slide: the edge's nodes moved d along the curve (Newton tolerance)");
+            TEST_CHECK(json_real_value(json_object_get(fe, "distance_to_curve_max")) < 1e-6,
+                       "slide: nodes off the curve by %g mm (the rigid state has no force on them)",
+                       json_real_value(json_object_get(fe, "distance_to_curve_max")));
+            TEST_CHECK(json_integer_value(json_object_get(fe, "nodes")) == PLATE_N - 1,
+                       "slide: %lld nodes released, %d expected (the top row less its two annulus corners)",
+                       (long long)json_integer_value(json_object_get(fe, "nodes")), PLATE_N - 1);
+        }
+        if (!slide)
+            TEST_CHECK(fe == NULL, "held: free_edge_slide in the metadata");
+        fin_mesh_destroy(&m);
+    }
+    /* rigid: E = 0 to the Newton tolerance (a displacement error of 1e-4 mm over a
+     * 1 mm face is a strain of 1e-4); held, the top row is sheared by d / h = 0.5 */
+    TEST_CHECK(e1[1] < 1e-4, "slide: largest |E| %.3g, 0 expected (rigid translation)", e1[1]);
+    TEST_CHECK(e1[0] > 0.1, "held: largest |E| %.3g: the sheared top row should strain (shear 0.5)", e1[0]);
+    /* slide without a prescribed edge: a warning, nothing released */
+    snprintf(out, sizeof out, "%s/slide-none.vtkhdf", dir);
+    char forward0[512], target0[512], ini0[512];
+    TEST_OK(plate_inputs(dir, 0, forward0, target0, ini0));
+    int rc = test_run(log, sizeof log, "%s/finesse-enforce %s %s -c %s -o %s --set enforce.free_edge=slide "
+                      "--set enforce.augmented=no", test_bin_dir(), forward0, target0, ini0, out);
+    TEST_CHECK(rc == 0, "slide without a prescribed edge: exit %d: %s", rc, log);
+    TEST_CHECK(strstr(log, "nothing slides") != NULL, "no warning that nothing slides: %s", log);
+}
+
 TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_output),
           TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band),
           TEST(test_enforce_own_contact_and_damping),
           TEST(test_enforce_partial_target),
           TEST(test_enforce_far_target), TEST(test_enforce_leaflet_matching),
-          TEST(test_enforce_bad_settings))
+          TEST(test_enforce_bad_settings), TEST(test_enforce_sliding_free_edge))

@@ -1,0 +1,104 @@
+/* test_edge_slide.c: the pull that holds a released free-edge node on its
+ * curve (solver/edge_slide.h): closed forms and a finite-difference check of
+ * its tangent.
+ *
+ * f = k (P(x) - x) is affine in x while the foot P stays inside one segment
+ * (P = a + t t^T (x - a)) and constant-foot (P = vertex) past a segment's end,
+ * so central differences of f are exact there up to round-off: the tangent
+ * must match them to 1e-7 relative (h = 1e-6 mm on coordinates of order 10 mm,
+ * round-off ~ 1e-16 * 10 / 1e-6 = 1e-9).
+ *
+ * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
+ */
+#include "edge_slide.h"
+#include "test.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+/* A bent polyline in space: six vertices on a helix of radius 10 mm. */
+static void helix(double *segments, size_t *n)
+{
+    double v[6][3];
+    for (int i = 0; i < 6; i++) {
+        double a = 0.35 * i;
+        v[i][0] = 10.0 * cos(a);
+        v[i][1] = 10.0 * sin(a);
+        v[i][2] = 1.5 * i;
+    }
+    for (int i = 0; i < 5; i++)
+        for (int k = 0; k < 3; k++) {
+            segments[6 * i + k] = v[i][k];
+            segments[6 * i + 3 + k] = v[i + 1][k];
+        }
+    *n = 5;
+}
+
+/* Straight segment, point off its middle: |f| = k r toward the foot, no
+ * tangential component; past its end the foot is the end vertex. */
+static void test_pull_closed_form(void)
+{
+    const double seg[6] = {0.0, 0.0, 0.0, 4.0, 0.0, 0.0};
+    const double k = 2.5;
+    double x[3] = {1.5, 0.3, -0.4}, f[3], K[9];
+    double r = fin_edge_slide_pull(seg, 1, x, k, f, K);
+    TEST_CLOSE(r, 0.5, 1e-15, 0.0, "distance to a straight segment (3-4-5 triangle), round-off");
+    TEST_CLOSE(f[0], 0.0, 1e-15, 0.0, "no pull along the segment");
+    TEST_CLOSE(f[1], -k * 0.3, 1e-15, 0.0, "pull toward the foot, y");
+    TEST_CLOSE(f[2], k * 0.4, 1e-15, 0.0, "pull toward the foot, z");
+    /* K = k (I - t t^T) with t = e_x: nothing along x */
+    TEST_CLOSE(K[0], 0.0, 1e-15, 0.0, "K_xx = 0 inside the segment: the node slides freely");
+    TEST_CLOSE(K[4], k, 1e-15, 0.0, "K_yy = k");
+    TEST_CLOSE(K[8], k, 1e-15, 0.0, "K_zz = k");
+    double past[3] = {5.0, 0.0, 0.0};
+    r = fin_edge_slide_pull(seg, 1, past, k, f, K);
+    TEST_CLOSE(r, 1.0, 1e-15, 0.0, "past the end: distance to the end vertex");
+    TEST_CLOSE(f[0], -k, 1e-15, 0.0, "past the end: pulled back to the vertex");
+    TEST_CLOSE(K[0], k, 1e-15, 0.0, "past the end: K = k I (the foot is fixed)");
+    double on[3] = {2.0, 0.0, 0.0};
+    r = fin_edge_slide_pull(seg, 1, on, k, f, NULL);
+    TEST_CLOSE(r, 0.0, 1e-15, 0.0, "a point on the curve");
+    TEST_CLOSE(fabs(f[0]) + fabs(f[1]) + fabs(f[2]), 0.0, 1e-15, 0.0, "no pull on the curve");
+}
+
+/* Tangent against central differences of f at random points near the helix:
+ * inside segments and past its ends. */
+static void test_pull_tangent_fd(void)
+{
+    double seg[30];
+    size_t n = 0;
+    helix(seg, &n);
+    srand(7);
+    const double k = 3.0, h = 1e-6;
+    double worst = 0.0;
+    for (int trial = 0; trial < 200; trial++) {
+        int s = trial % 5;
+        double u = trial < 180 ? 0.05 + 0.9 * rand() / (double)RAND_MAX : (trial % 2 ? -0.3 : 1.3);
+        if (trial >= 180)
+            s = trial % 2 ? 0 : 4; /* beyond the curve's two ends */
+        double x[3];
+        for (int i = 0; i < 3; i++)
+            x[i] = seg[6 * s + i] + u * (seg[6 * s + 3 + i] - seg[6 * s + i]) +
+                   0.4 * (rand() / (double)RAND_MAX - 0.5);
+        double f[3], K[9], fp[3], fm[3];
+        fin_edge_slide_pull(seg, n, x, k, f, K);
+        double scale = 0.0;
+        for (int i = 0; i < 9; i++)
+            scale = fmax(scale, fabs(K[i]));
+        for (int j = 0; j < 3; j++) {
+            double xp[3] = {x[0], x[1], x[2]}, xm[3] = {x[0], x[1], x[2]};
+            xp[j] += h;
+            xm[j] -= h;
+            fin_edge_slide_pull(seg, n, xp, k, fp, NULL);
+            fin_edge_slide_pull(seg, n, xm, k, fm, NULL);
+            for (int i = 0; i < 3; i++) {
+                double fd = -(fp[i] - fm[i]) / (2.0 * h); /* K = -df/dx */
+                worst = fmax(worst, fabs(fd - K[3 * i + j]) / fmax(scale, 1e-300));
+            }
+        }
+    }
+    TEST_CHECK(worst <= 1e-7, "tangent vs central differences: worst relative error %.3g (f is piecewise affine: "
+                              "exact up to round-off)", worst);
+}
+
+TEST_MAIN(TEST(test_pull_closed_form), TEST(test_pull_tangent_fd))
