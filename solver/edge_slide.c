@@ -133,7 +133,6 @@ int fin_edge_slide_assemble(void *slide, const fin_model *model, const double *s
 {
     fin_edge_slide *s = slide;
     (void)time; /* not ramped (edge_slide.h) */
-    double worst = 0.0;
     for (size_t i = 0; i < s->n_nodes; i++) {
         size_t a = (size_t)s->node[i];
         double x[3], f[3], K[9];
@@ -142,8 +141,7 @@ int fin_edge_slide_assemble(void *slide, const fin_model *model, const double *s
             x[k] = model->X[3 * a + (size_t)k] + state[6 * a + (size_t)k];
             eq[k] = model->eq[6 * a + (size_t)k];
         }
-        double d = fin_edge_slide_pull(s->segments, s->n_segments, x, s->stiffness[i], f, tangent ? K : NULL);
-        worst = fmax(worst, d);
+        fin_edge_slide_pull(s->segments, s->n_segments, x, s->stiffness[i], f, tangent ? K : NULL);
         if (R)
             for (int k = 0; k < 3; k++)
                 if (eq[k] >= 0)
@@ -152,7 +150,6 @@ int fin_edge_slide_assemble(void *slide, const fin_model *model, const double *s
             return fin_error(FIN_ERR_INTERNAL, "sliding free edge: node %zu's equations are not in the tangent "
                                                "pattern", a);
     }
-    s->distance_max = worst;
     return FIN_OK;
 }
 

@@ -43,8 +43,6 @@ typedef struct fin_edge_slide {
     double *start;       /* 3 per node: the position at the start (mm) */
     size_t n_segments;
     double *segments;    /* 6 per segment: the curve's end points (mm) */
-    /* last assembly: distance of the nodes to the curve (mm) */
-    double distance_max;
 } fin_edge_slide;
 
 /**

@@ -2,7 +2,8 @@
  * forward result onto the image-derived target surface (paper Section 2.1.2).
  *
  *   finesse-enforce FORWARD.vtkhdf TARGET -c CASE.ini -o enforced.vtkhdf
- *                   [--annulus annulus_disp.vtkhdf] [--set section.key=value ...]
+ *                   [--annulus annulus_disp.vtkhdf] [--free-edge free_edge.vtkhdf]
+ *                   [--set section.key=value ...]
  *
  * Continues from the forward result (its displacement, director and EAS
  * state; the loads of the case are rebuilt from the same settings and held
@@ -29,6 +30,9 @@
  * penalty ramp: the leaflets are too soft across the coaptation line for
  * load stepping); each augmentation is then a further quarter of [enforce]
  * duration at the full penalty (it only re-settles the state).
+ * With a prescribed free edge and [enforce] free_edge = slide its nodes are
+ * released and held on the mapped edge's curve instead, free along it
+ * (edge_slide.h); metadata "free_edge_slide" says how far they moved.
  *
  * Output: the reference mesh with "displacement" (from the reference,
  * diastolic mesh), "director", E1/E2 (core/strain.h), point arrays
@@ -83,6 +87,7 @@ static void usage(FILE *stream)
             "  --annulus FILE       the annulus displacement the forward run used (annulus_motion)\n"
             "  --free-edge FILE     the free-edge displacement the forward run used (prescribed_free_edge):\n"
             "                       point array \"displacement\" on the same points\n"
+            "                       ([enforce] free_edge = slide: held on its curve, free along it)\n"
             "  --set S.K=V          override one setting (repeatable)\n"
             "  -v, -q               more / less output;  -h  this help\n");
 }
