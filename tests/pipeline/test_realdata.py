@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """tests/pipeline/test_realdata.py: the real-geometry case files (issue 7, "Real
-geometry"): pipeline/cases/texas-healthy, texas-diseased and texas-healthy-fe (the
-prescribed free edge read off the target) parse, their settings pass
+geometry"): pipeline/cases/texas-healthy, texas-diseased, texas-healthy-fe and
+texas-diseased-fe (the prescribed free edge read off the target) parse, their settings pass
 `finesse-settings check`, pipeline/case-info gives the facts the chain needs, and every
 file they name exists in ../shared/data/texas-trivalve-1.1 (Texas TriValve 1.1, CC-BY
 4.0, Mathur et al. 2022, Rausch lab; read in place, never copied).
@@ -20,9 +20,9 @@ BIN = os.environ.get("FINESSE_BIN", os.path.join(ROOT, "bin"))
 DATA = os.path.normpath(os.path.join(ROOT, "..", "shared", "data", "texas-trivalve-1.1"))
 # case -> annulus motion: the healthy source moves its annulus (median 0.92 mm), the
 # diseased one holds it fixed (case.txt), so that case pins it
-CASES = {"texas-healthy": "yes", "texas-diseased": "no", "texas-healthy-fe": "yes"}
-# case -> FREE_EDGE: texas-healthy-fe prescribes the free edge read off its target
-FREE_EDGE = {"texas-healthy-fe": "yes"}
+CASES = {"texas-healthy": "yes", "texas-diseased": "no", "texas-healthy-fe": "yes", "texas-diseased-fe": "no"}
+# case -> FREE_EDGE: the -fe cases prescribe the free edge read off their targets
+FREE_EDGE = {"texas-healthy-fe": "yes", "texas-diseased-fe": "yes"}
 FILE_KEYS = ("mesh", "annulus", "free_edge", "commissures", "free_edge_commissures",
              "systolic_annulus", "target")
 failures = []
