@@ -23,7 +23,9 @@
  * k = scale * eps * A_node, eps the enforcement penalty (MPa/mm) and A_node
  * the node's share of its cells' reference area (a quarter of each quad, a
  * third of each triangle): the same stiffness per area as the surface
- * enforcement, times [enforce] free_edge_penalty_scale.
+ * enforcement, times [enforce] free_edge_penalty_scale (default 100: on the
+ * Texas healthy valve, whose edge carries the chordal load, 10 left the nodes
+ * 0.22 mm (median) off C, 100 left them 0.026 mm off).
  *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
