@@ -4,6 +4,7 @@
  */
 #include "mesh.h"
 
+#include "geom.h"
 #include "log.h"
 
 #include <math.h>
@@ -445,14 +446,8 @@ double fin_mesh_node_areas(const fin_mesh *mesh, const double *x, double *area)
         if (m < 3)
             continue;
         double a = 0.0;
-        const double *p0 = p + 3 * c[0];
-        for (size_t k = 1; k + 1 < m; k++) {
-            const double *p1 = p + 3 * c[k], *p2 = p + 3 * c[k + 1];
-            double u[3] = {p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]};
-            double v[3] = {p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]};
-            double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-            a += 0.5 * sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        }
+        for (size_t k = 1; k + 1 < m; k++)
+            a += fin_geom_triangle_area(p + 3 * c[0], p + 3 * c[k], p + 3 * c[k + 1]);
         for (size_t k = 0; k < m; k++)
             area[c[k]] += a / (double)m;
         total += a;

@@ -34,11 +34,10 @@
 #include "metrics_common.h"
 #include "stats.h"
 #include "surface_io.h"
+#include "units.h"
 
-#include <math.h>
 #include <omp.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 
 #define PROGRAM "finesse-bldm"
@@ -75,8 +74,9 @@ static void usage(FILE *stream)
             "  --json SUMMARY   statistics (median, q25, q75, p95, max, mean) overall and per\n"
             "                   region (cell tags leaflet, belly, commissure, coaptation)\n"
             "  --region-rule R  a node is in a region if any (default) or all of its cells are\n"
-            "  --coverage-distance D  a target point within D mm of the FE surface is covered\n"
-            "                   (summary \"areas\"; default 0.5 mm, about a 3D echo voxel)\n"
+            "  --coverage-distance D  a target point within D (a length, e.g. 0.5 mm) of the FE\n"
+            "                   surface is covered (summary \"areas\"; default 0.5 mm, about a\n"
+            "                   3D echo voxel)\n"
             "  -v, --verbose more detail    -q, --quiet  errors only    -h, --help  this text\n"
             "Exit status: 0 done, 1 failure, 2 usage.\n");
 }
@@ -91,14 +91,14 @@ static int parse(int argc, char **argv, bldm_ctrl *ctrl)
             continue;
         else if (!strcmp(arg, "--coverage-distance")) {
             const char *v = NULL;
-            if (!fin_cli_value(&cli, &v, " needs a length in mm"))
+            char why[160];
+            if (!fin_cli_value(&cli, &v, " needs a length (e.g. 0.5 mm)"))
                 continue;
-            char *end = NULL;
-            ctrl->coverage_distance = strtod(v, &end);
-            if (end && (!strcmp(end, "mm") || !strcmp(end, " mm")))
-                end += strlen(end);
-            if (!end || *end || !(ctrl->coverage_distance > 0) || !isfinite(ctrl->coverage_distance))
-                fin_cli_error(&cli, "--coverage-distance: '%s' is not a length > 0 in mm", v);
+            /* the settings' own unit parser ("0.5 mm"; a bare number is refused) */
+            if (fin_units_parse(v, FIN_DIM_LENGTH, &ctrl->coverage_distance, why, sizeof why) != FIN_OK)
+                fin_cli_error(&cli, "--coverage-distance: %s", why);
+            else if (!(ctrl->coverage_distance > 0.0))
+                fin_cli_error(&cli, "--coverage-distance: '%s' is not a length > 0", v);
         } else if (fin_cli_is_option(arg))
             fin_cli_unknown(&cli, arg);
         else
@@ -140,7 +140,7 @@ static int add_areas(json_t *s, const bldm_ctrl *ctrl, const fin_mesh *fe, const
     if (!w)
         return fin_error(FIN_ERR_MEMORY, "out of memory (areas)");
     double fe_area = fin_mesh_node_areas(fe, fe_x, w);
-    double fe_reference = fin_mesh_node_areas(fe, NULL, w);
+    double fe_reference = fe_moved ? fin_mesh_node_areas(fe, NULL, w) : fe_area;
     double target_area = fin_mesh_node_areas(target, target_x, w), covered = 0.0, used = 0.0;
     for (size_t j = 0; j < target->n_points; j++) {
         if (!r->target_used[j])

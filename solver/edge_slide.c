@@ -5,6 +5,7 @@
  */
 #include "edge_slide.h"
 
+#include "geom.h"
 #include "loads.h"
 #include "log.h"
 #include "sparse.h"
@@ -20,13 +21,13 @@ double fin_edge_slide_pull(const double *segments, size_t n_segments, const doub
     int inside = 0;
     for (size_t s = 0; s < n_segments; s++) {
         const double *a = segments + 6 * s, *b = a + 3;
-        double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-        double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        double u = dd > 0.0 ? ((x[0] - a[0]) * d[0] + (x[1] - a[1]) * d[1] + (x[2] - a[2]) * d[2]) / dd : 0.0;
+        double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, xa[3] = {x[0] - a[0], x[1] - a[1], x[2] - a[2]};
+        double dd = fin_geom_dot(d, d);
+        double u = dd > 0.0 ? fin_geom_dot(xa, d) / dd : 0.0;
         int interior = u > 0.0 && u < 1.0;
         u = fmin(fmax(u, 0.0), 1.0);
         double p[3] = {a[0] + u * d[0], a[1] + u * d[1], a[2] + u * d[2]};
-        double r2 = (p[0] - x[0]) * (p[0] - x[0]) + (p[1] - x[1]) * (p[1] - x[1]) + (p[2] - x[2]) * (p[2] - x[2]);
+        double r2 = fin_geom_distance2(p, x);
         if (r2 < best) {
             best = r2;
             memcpy(foot, p, sizeof foot);

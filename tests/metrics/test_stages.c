@@ -318,8 +318,12 @@ static void test_bldm_stage_areas(void)
     TEST_CLOSE(number(j, "areas/target_covered"), 5.5 / 9.0, 0, 1e-12, "covered share at 2 mm: (0.5 + 5) / 9");
     TEST_CLOSE(number(j, "areas/coverage_distance"), 2.0, 0, 0, "coverage distance recorded");
     json_decref(j);
-    TEST_RUN_EXPECT(out, sizeof out, 2, "--coverage-distance", "%s/finesse-bldm %s %s -o %s --coverage-distance -1",
-                    bin, fe_path, target_path, result);
+    /* a negative, a zero and a unitless distance: usage errors naming the option */
+    static const char *bad[] = {"-1mm", "0 mm", "2"};
+    for (int k = 0; k < 3; k++)
+        TEST_RUN_EXPECT(out, sizeof out, 2, "--coverage-distance",
+                        "%s/finesse-bldm %s %s -o %s --coverage-distance '%s'", bin, fe_path, target_path, result,
+                        bad[k]);
 }
 
 TEST_MAIN(TEST(test_bldm_stage), TEST(test_bldm_stage_areas), TEST(test_bldm_stage_real_valve), TEST(test_strain_stage))
