@@ -233,6 +233,7 @@ NIGHTLY_STEP_TIMEOUT ?= 3600
 # make study-NAME [STUDY_CASES=tc1,tc2,tc3|path/to/case,...] [STUDY_SAMPLES=N]
 # [STUDY_SEED=S] [STUDY_JOBS=2] [STUDY_SET='section.key=value; ...']: pipeline/study NAME
 # into $(RUNS)/study-NAME/ (STUDY_SET changes the case files first, truth included).
+# [STUDY_MESH_SIZES='2 mm,1.5 mm,1 mm']: the runtime study's mesh sizes (default 2/1.5/1/0.75 mm).
 STUDY_CASES  ?= tc1
 STUDY_JOBS   ?= 2
 PIPE_STUDIES := runtime penalty al-tolerance pressure noise c0 c1 c2 thickness cef regions free-edge
@@ -249,7 +250,7 @@ report: $(BIN)/finesse-report
 $(addprefix study-,$(PIPE_STUDIES)): study-%: pipe-stages
 	$(Q)$(PIPE_ENV) pipeline/study $* --cases $(STUDY_CASES) --runs $(RUNS) -j $(STUDY_JOBS) --bin $(BIN) \
 	    --build $(BUILD) $(if $(STUDY_SAMPLES),--samples $(STUDY_SAMPLES)) $(if $(STUDY_SEED),--seed $(STUDY_SEED)) \
-	    $(if $(STUDY_SET),--set '$(STUDY_SET)')
+	    $(if $(STUDY_SET),--set '$(STUDY_SET)') $(if $(STUDY_MESH_SIZES),--mesh-sizes '$(STUDY_MESH_SIZES)')
 studies: $(addprefix study-,$(PIPE_STUDIES))
 
 # The Slurm path on a single-node Slurm started on localhost (root; installs slurm-wlm).

@@ -134,6 +134,16 @@ def check_runtime_variants(tmp):
             r = subprocess.run([os.path.join(BIN, "finesse-settings"), "json", path] + sets, capture_output=True,
                                text=True)
             check(r.returncode == 0, "runtime study %s '%s': settings refused: %s" % (case, label, r.stderr.strip()))
+    # --mesh-sizes picks the mesh variants (a 0.75 mm TC3 truth takes hours); a size
+    # without its unit is refused before any case file is written.
+    meshes = [label for label, _ in study.runtime_variants("dynamic", ("2 mm", "1.25 mm")) if "mesh" in label]
+    check(meshes == ["mesh 2 mm", "mesh 1.25 mm"], "runtime study --mesh-sizes: mesh variants %s" % meshes)
+    for k, bad in enumerate(("2 mm,1", "", "2 mm,-1 mm", "2 mm,1 furlong")):
+        runs = os.path.join(tmp, "mesh-sizes-runs-%d" % k)
+        r = subprocess.run([os.path.join(ROOT, "pipeline", "study"), "runtime", "--cases", "tc1", "--runs", runs,
+                            "--bin", BIN, "--mesh-sizes", bad], capture_output=True, text=True)
+        check(r.returncode == 2 and "--mesh-sizes" in r.stderr and not os.path.exists(runs),
+              "study --mesh-sizes '%s': exit %d, stderr %r" % (bad, r.returncode, r.stderr.strip()))
     # A prescribed-free-edge FINESSE run reads the truth's result (or the motion mapped
     # from curves) as well as settings: never shared, and asking for its key before that
     # file exists prints no error.
