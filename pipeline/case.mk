@@ -16,7 +16,9 @@
 #                           or finesse-loft -c CASE.ini (real case: lofted or imported)
 #   annulus.vtkhdf          finesse-annulus, when [loads] annulus_motion is on
 #   free_edge.vtkhdf        finesse-annulus --free-edge, when the FINESSE run follows a
-#                           free edge mapped from curves (pipeline/case-info FREE_EDGE):
+#                           free edge mapped from curves, or its enforcement pulls the
+#                           free edge onto them ([pipeline] enforce_free_edge_curve)
+#                           (pipeline/case-info FREE_EDGE):
 #                           synthetic, from the systolic curves the target step carries
 #                           from the truth; real, from [case] systolic_free_edge; either,
 #                           with [case] systolic_free_edge_from_target, from the target
@@ -69,7 +71,8 @@ PIPE_RESULT := $(if $(filter yes,$(PIPE_HAVE_ENFORCE)),enforced,forward)
 # $(1) name   $(2) kind (tc1|tc2|tc3|real)   $(3) annulus motion (yes|no)
 # $(4) target file name ([case] target)      $(5) source case file
 # $(6) yes: this file makes case.ini (synthetic) / mesh.vtkhdf; no: cases.mk does
-# $(7) yes: the FINESSE run follows a free edge mapped from curves (free_edge.vtkhdf)
+# $(7) yes: the FINESSE run follows a free edge mapped from curves (free_edge.vtkhdf);
+#      enforce: only its enforcement reads that map (enforce_free_edge_curve); no
 define pipe_case_chain
 PIPE_DIR_$(1)    := $(RUNS)/$(1)
 PIPE_SYN_$(1)    := $(if $(filter real,$(2)),,yes)
@@ -79,7 +82,8 @@ PIPE_INI_$(1)    := $(if $(filter real,$(2)),$(5),$(RUNS)/$(1)/case.ini)
 PIPE_TARGET_$(1) := $(if $(filter real,$(2)),$(dir $(5))$(4),$(RUNS)/$(1)/$(4))
 PIPE_ANN_$(1)    := $(if $(filter yes,$(3)),$(RUNS)/$(1)/annulus.vtkhdf)
 PIPE_RES_$(1)    := $(RUNS)/$(1)/$(PIPE_RESULT).vtkhdf
-PIPE_FE_$(1)     := $(if $(filter yes,$(7)),$(RUNS)/$(1)/free_edge.vtkhdf)
+PIPE_FE_$(1)     := $(if $(filter yes enforce,$(7)),$(RUNS)/$(1)/free_edge.vtkhdf)
+PIPE_FE_FWD_$(1) := $(if $(filter yes,$(7)),$(RUNS)/$(1)/free_edge.vtkhdf)
 
 ifeq ($(6)$(if $(filter real,$(2)),,syn),yessyn)
 $(RUNS)/$(1)/case.ini: $(5) $(call pipe_bin,synth)
@@ -123,7 +127,7 @@ endif
 # prescribed-free-edge, run-step hands the truth to finesse-forward/-enforce (--free-edge);
 # with a free edge from curves, free_edge.vtkhdf.
 $(RUNS)/$(1)/forward.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) $(call pipe_bin,forward) \
-    $$(if $$(PIPE_SYN_$(1)),$(RUNS)/$(1)/truth.vtkhdf) $$(PIPE_FE_$(1))
+    $$(if $$(PIPE_SYN_$(1)),$(RUNS)/$(1)/truth.vtkhdf) $$(PIPE_FE_FWD_$(1))
 	@mkdir -p $$(@D)
 	$$(if $(Q),@echo "  FORWARD $$@")
 	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step forward --role finesse --config $$(PIPE_INI_$(1)) -- \
@@ -132,7 +136,7 @@ $(RUNS)/$(1)/forward.vtkhdf: $(RUNS)/$(1)/mesh.vtkhdf $$(PIPE_INI_$(1)) $$(PIPE_
 $(RUNS)/$(1)/enforced.vtkhdf: $(RUNS)/$(1)/forward.vtkhdf $$(PIPE_TARGET_$(1)) $$(PIPE_INI_$(1)) $$(PIPE_ANN_$(1)) \
     $$(PIPE_FE_$(1)) $(call pipe_bin,enforce)
 	$$(if $(Q),@echo "  ENFORCE $$@")
-	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step enforce --role finesse --config $$(PIPE_INI_$(1)) -- \
+	$(Q)$(PIPE_STEP) --case-dir $$(@D) --step enforce --role enforce --config $$(PIPE_INI_$(1)) -- \
 	    $(ENFORCE_BIN) $$< $$(PIPE_TARGET_$(1)) -c $$(PIPE_INI_$(1)) -o $$@ $$(addprefix --annulus ,$$(PIPE_ANN_$(1))) -q
 
 $(RUNS)/$(1)/bldm.json: $$(PIPE_RES_$(1)) $$(PIPE_TARGET_$(1)) $(call pipe_bin,bldm)

@@ -58,8 +58,12 @@ void fin_edge_slide_destroy(fin_edge_slide **slide)
     *slide = NULL;
 }
 
-int fin_edge_slide_create(fin_model *model, const fin_mesh *mesh, double penalty, double scale,
-                          fin_edge_slide **out)
+/* The common part of both modes: the curve through X + @p curve_u at the
+ * free-edge segments' end nodes; each free-edge node off the annulus pulled
+ * with k = scale * penalty * A_node.  @p release: the prescribed mode (the node
+ * must be prescribed and is freed); else the node must be free already. */
+static int build(fin_model *model, const fin_mesh *mesh, const double *curve_u, int release, double penalty,
+                 double scale, fin_edge_slide **out)
 {
     int status = FIN_OK;
     int64_t *seg = NULL;
@@ -87,32 +91,40 @@ int fin_edge_slide_create(fin_model *model, const fin_mesh *mesh, double penalty
         status = fin_error(FIN_ERR_MEMORY, "sliding free edge: out of memory");
         goto cleanup;
     }
-    /* the curve: the segments' end nodes where the forward run put them (every
-     * free-edge node is constrained: prescribed edge, or annulus) */
     s->n_segments = n_seg;
     for (size_t i = 0; i < n_seg; i++)
         for (int end = 0; end < 2; end++) {
             size_t a = (size_t)seg[2 * i + (size_t)end];
             for (int k = 0; k < 3; k++)
                 s->segments[6 * i + 3 * (size_t)end + (size_t)k] =
-                    model->X[3 * a + (size_t)k] + model->prescribed[6 * a + (size_t)k];
+                    model->X[3 * a + (size_t)k] + curve_u[3 * a + (size_t)k];
         }
     fin_mesh_node_areas(mesh, NULL, area);
     for (size_t a = 0; a < mesh->n_points; a++) {
         if (!fe[a] || an[a])
             continue;
-        if (model->eq[6 * a] >= 0 || model->eq[6 * a + 1] >= 0 || model->eq[6 * a + 2] >= 0) {
+        int free_dofs = (model->eq[6 * a] >= 0) + (model->eq[6 * a + 1] >= 0) + (model->eq[6 * a + 2] >= 0);
+        if (release && free_dofs > 0) {
             status = fin_error(FIN_ERR_INPUT, "[enforce] free_edge = slide: free-edge node %zu is not prescribed "
                                               "([loads] prescribed_free_edge = yes and --free-edge FILE)", a);
+            goto cleanup;
+        }
+        if (!release && free_dofs < 3) {
+            status = fin_error(FIN_ERR_INPUT, "[enforce] free_edge = slide: free-edge node %zu has a fixed "
+                                              "translation: it cannot be pulled onto the curve", a);
             goto cleanup;
         }
         size_t i = s->n_nodes++;
         s->node[i] = (int64_t)a;
         s->stiffness[i] = scale * penalty * area[a];
         for (int k = 0; k < 3; k++) {
-            s->start[3 * i + (size_t)k] = model->X[3 * a + (size_t)k] + model->prescribed[6 * a + (size_t)k];
-            model->eq[6 * a + (size_t)k] = 0; /* free again (fin_model_finalize numbers it) */
-            model->prescribed[6 * a + (size_t)k] = 0.0;
+            size_t dof = 6 * a + (size_t)k;
+            s->start[3 * i + (size_t)k] = model->X[3 * a + (size_t)k] +
+                                          (release ? model->prescribed[dof] : model->state[dof]);
+            if (release) {
+                model->eq[dof] = 0; /* free again (fin_model_finalize numbers it) */
+                model->prescribed[dof] = 0.0;
+            }
         }
     }
     if (s->n_nodes == 0)
@@ -129,11 +141,37 @@ cleanup:
     return status;
 }
 
+int fin_edge_slide_create(fin_model *model, const fin_mesh *mesh, double penalty, double scale,
+                          fin_edge_slide **out)
+{
+    /* the curve: the segments' end nodes where the forward run put them (every
+     * free-edge node is constrained: prescribed edge, or annulus) */
+    double *u = fin_malloc(3 * mesh->n_points * sizeof *u + 1);
+    if (!u)
+        return fin_error(FIN_ERR_MEMORY, "sliding free edge: out of memory");
+    for (size_t a = 0; a < mesh->n_points; a++)
+        for (size_t k = 0; k < 3; k++)
+            u[3 * a + k] = model->prescribed[6 * a + k];
+    int status = build(model, mesh, u, 1, penalty, scale, out);
+    fin_free(u);
+    return status;
+}
+
+int fin_edge_slide_create_curve(fin_model *model, const fin_mesh *mesh, const double *curve_displacement,
+                                double penalty, double scale, int ramp, fin_edge_slide **out)
+{
+    int status = build(model, mesh, curve_displacement, 0, penalty, scale, out);
+    if (status == FIN_OK)
+        (*out)->ramp = ramp;
+    return status;
+}
+
 int fin_edge_slide_assemble(void *slide, const fin_model *model, const double *state, double time,
                             double *R, int tangent)
 {
     fin_edge_slide *s = slide;
-    (void)time; /* not ramped (edge_slide.h) */
+    /* the prescribed mode starts on the curve: not ramped; the curve mode ramps k */
+    double ramp = s->ramp ? fmin(fmax(time, 0.0), 1.0) : 1.0;
     for (size_t i = 0; i < s->n_nodes; i++) {
         size_t a = (size_t)s->node[i];
         double x[3], f[3], K[9];
@@ -142,7 +180,7 @@ int fin_edge_slide_assemble(void *slide, const fin_model *model, const double *s
             x[k] = model->X[3 * a + (size_t)k] + state[6 * a + (size_t)k];
             eq[k] = model->eq[6 * a + (size_t)k];
         }
-        fin_edge_slide_pull(s->segments, s->n_segments, x, s->stiffness[i], f, tangent ? K : NULL);
+        fin_edge_slide_pull(s->segments, s->n_segments, x, ramp * s->stiffness[i], f, tangent ? K : NULL);
         if (R)
             for (int k = 0; k < 3; k++)
                 if (eq[k] >= 0)

@@ -20,6 +20,15 @@
  * on C (the forward run put them there), so k acts from the first iteration
  * and the pressure cannot blow the released edge away.
  *
+ * Without a prescribed edge (a CEF forward run, whose free edge ends where
+ * the CEF and the pressure left it) the curve can come from a free-edge file
+ * instead (finesse-annulus --free-edge: the systolic free-edge curve or the
+ * target's boundary) and the free-edge nodes, free already, are pulled onto it:
+ * the same f and K, but the nodes start off C, so k is ramped in with the
+ * enforcement penalty (k ramp(t), ramp(t) = t in the step's pseudo-time, as
+ * enforcement.h), and the end nodes on the annulus stay where the annulus
+ * motion puts them.
+ *
  * k = scale * eps * A_node, eps the enforcement penalty (MPa/mm) and A_node
  * the node's share of its cells' reference area (a quarter of each quad, a
  * third of each triangle): the same stiffness per area as the surface
@@ -45,6 +54,7 @@ typedef struct fin_edge_slide {
     double *start;       /* 3 per node: the position at the start (mm) */
     size_t n_segments;
     double *segments;    /* 6 per segment: the curve's end points (mm) */
+    int ramp;            /* k ramped in with the pseudo-time (the curve mode) */
 } fin_edge_slide;
 
 /**
@@ -66,6 +76,18 @@ double fin_edge_slide_pull(const double *segments, size_t n_segments, const doub
  */
 int fin_edge_slide_create(fin_model *model, const fin_mesh *mesh, double penalty, double scale,
                           fin_edge_slide **out);
+
+/**
+ * The curve mode: the curve through X + @p curve_displacement (3 per mesh
+ * point) of the end nodes of @p mesh's free-edge segments; the free-edge nodes
+ * not tagged annulus, free dofs of @p model (no prescribed edge), pulled onto
+ * it with k = @p scale * @p penalty * A_node, ramped in with the pseudo-time
+ * when @p ramp.  Call after the forward state is read (the start positions).
+ * An error when the mesh has no free-edge segment, no node to pull, or a
+ * free-edge node whose translations are fixed.
+ */
+int fin_edge_slide_create_curve(fin_model *model, const fin_mesh *mesh, const double *curve_displacement,
+                                double penalty, double scale, int ramp, fin_edge_slide **out);
 
 void fin_edge_slide_destroy(fin_edge_slide **slide);
 

@@ -32,7 +32,9 @@
  * duration at the full penalty (it only re-settles the state).
  * With a prescribed free edge and [enforce] free_edge = slide its nodes are
  * released and held on the mapped edge's curve instead, free along it
- * (edge_slide.h); metadata "free_edge_slide" says how far they moved.
+ * (edge_slide.h); after a CEF run (no prescribed edge) free_edge = slide with
+ * --free-edge FILE pulls the free edge onto that file's curve, the pull ramped
+ * in with the penalty; metadata "free_edge_slide" says how far they moved.
  *
  * Output: the reference mesh with "displacement" (from the reference,
  * diastolic mesh), "director", E1/E2 (core/strain.h), point arrays
@@ -87,7 +89,8 @@ static void usage(FILE *stream)
             "  --annulus FILE       the annulus displacement the forward run used (annulus_motion)\n"
             "  --free-edge FILE     the free-edge displacement the forward run used (prescribed_free_edge):\n"
             "                       point array \"displacement\" on the same points\n"
-            "                       ([enforce] free_edge = slide: held on its curve, free along it)\n"
+            "                       ([enforce] free_edge = slide: held on its curve, free along it;\n"
+            "                       after a CEF run: the free edge pulled onto that curve)\n"
             "  --set S.K=V          override one setting (repeatable)\n"
             "  -v, -q               more / less output;  -h  this help\n");
 }
@@ -159,7 +162,8 @@ static int run(const enforce_ctrl *c)
     fin_mesh *forward = NULL, *out = NULL;
     fin_model *model = NULL;
     fin_enforcement *enforcement = NULL;
-    fin_edge_slide *slide = NULL;
+    fin_edge_slide *edge_slide = NULL;
+    double *curve = NULL; /* free_edge = slide after a CEF run: the curve's displacement */
     fin_newton_result result;
     fin_setup_info setup;
     double *saved_state = NULL, *saved_alpha = NULL, *saved_lambda = NULL;
@@ -182,8 +186,12 @@ static int run(const enforce_ctrl *c)
         FIN_TRY(fin_config_set(cfg, assignment));
     }
     FIN_TRY(fin_mesh_read(c->forward_path, &forward));
+    /* free_edge = slide after a CEF run (no prescribed edge): --free-edge gives the
+     * curve only, so the setup does not see it (it would warn that nothing is prescribed) */
+    int slide = strcmp(fin_config_string(cfg, "enforce", "free_edge"), "slide") == 0;
+    int edge_prescribed = fin_config_bool(cfg, "loads", "prescribed_free_edge");
     FIN_TRY(fin_setup_model(cfg, forward, c->forward_path, c->options.annulus_path,
-                              c->options.free_edge_path, &model, &setup));
+                              slide && !edge_prescribed ? NULL : c->options.free_edge_path, &model, &setup));
     FIN_TRY(fin_setup_read_state(model, forward, c->forward_path));
 
     fin_enforcement_settings es = {
@@ -202,18 +210,23 @@ static int run(const enforce_ctrl *c)
                                    fin_config_string(cfg, "enforce", "omit_regions"), &es, &enforcement));
     FIN_TRY(fin_model_add_hook(model, fin_enforcement_assemble, enforcement, 1));
     fin_model_set_hook_pairing(model, fin_enforcement_switches, fin_enforcement_freeze);
-    if (strcmp(fin_config_string(cfg, "enforce", "free_edge"), "slide") == 0) {
-        if (setup.free_edge_prescribed == 0)
-            fin_warning("[enforce] free_edge = slide: the free edge is not prescribed ([loads] "
-                        "prescribed_free_edge = no): nothing slides");
-        else {
-            FIN_TRY(fin_edge_slide_create(model, forward, enforcement->penalty,
-                                          fin_config_real(cfg, "enforce", "free_edge_penalty_scale"), &slide));
-            FIN_TRY(fin_model_add_hook(model, fin_edge_slide_assemble, slide, 0));
-            fin_info("sliding free edge: %zu nodes held on the prescribed edge's curve (%zu segments), free "
-                     "to move along it", slide->n_nodes, slide->n_segments);
-        }
-    }
+    double slide_scale = fin_config_real(cfg, "enforce", "free_edge_penalty_scale");
+    if (slide && setup.free_edge_prescribed > 0) {
+        FIN_TRY(fin_edge_slide_create(model, forward, enforcement->penalty, slide_scale, &edge_slide));
+        fin_info("sliding free edge: %zu nodes held on the prescribed edge's curve (%zu segments), free "
+                 "to move along it", edge_slide->n_nodes, edge_slide->n_segments);
+    } else if (slide && c->options.free_edge_path) {
+        FIN_TRY(fin_setup_read_free_edge(c->options.free_edge_path, forward, c->forward_path, &curve));
+        FIN_TRY(fin_edge_slide_create_curve(model, forward, curve, enforcement->penalty, slide_scale,
+                                            enforcement->ramp, &edge_slide));
+        fin_info("free edge pulled onto the curve of %s: %zu nodes (%zu segments), free to move along it%s",
+                 c->options.free_edge_path, edge_slide->n_nodes, edge_slide->n_segments,
+                 enforcement->ramp ? ", the pull ramped in with the penalty" : "");
+    } else if (slide)
+        fin_warning("[enforce] free_edge = slide: the free edge is not prescribed ([loads] "
+                    "prescribed_free_edge = no) and no --free-edge FILE gives its curve: nothing slides");
+    if (edge_slide)
+        FIN_TRY(fin_model_add_hook(model, fin_edge_slide_assemble, edge_slide, 0));
     model->hold_loads = 1;
     FIN_TRY(fin_model_finalize(model));
 
@@ -441,18 +454,22 @@ static int run(const enforce_ctrl *c)
     json_object_set_new(meta, "al_last_change", json_real(last_change));
     json_object_set_new(meta, "al_stop", json_string(al_stop));
     json_object_set_new(meta, "gap_rms", json_real(fin_enforcement_gap_rms(enforcement)));
-    if (slide) {
+    if (edge_slide) {
         double d_median = 0.0, d_max = 0.0, moved_median = 0.0, moved_max = 0.0;
-        fin_edge_slide_stats(slide, model, model->state, &d_median, &d_max, &moved_median, &moved_max);
+        fin_edge_slide_stats(edge_slide, model, model->state, &d_median, &d_max, &moved_median, &moved_max);
         json_t *fe = json_object();
-        json_object_set_new(fe, "nodes", json_integer((json_int_t)slide->n_nodes));
+        json_object_set_new(fe, "mode", json_string(setup.free_edge_prescribed > 0
+                                                        ? "released from the prescribed places"
+                                                        : "pulled onto the curve (CEF run)"));
+        json_object_set_new(fe, "nodes", json_integer((json_int_t)edge_slide->n_nodes));
         json_object_set_new(fe, "distance_to_curve_median", json_real(d_median));
         json_object_set_new(fe, "distance_to_curve_max", json_real(d_max));
         json_object_set_new(fe, "moved_median", json_real(moved_median));
         json_object_set_new(fe, "moved_max", json_real(moved_max));
         json_object_set_new(meta, "free_edge_slide", fe);
-        fin_info("sliding free edge: moved median %.4g mm (max %.4g) from the prescribed places, %.3g mm (max "
-                 "%.3g) from the curve", moved_median, moved_max, d_median, d_max);
+        fin_info("sliding free edge: moved median %.4g mm (max %.4g) from the %s, %.3g mm (max "
+                 "%.3g) from the curve", moved_median, moved_max,
+                 setup.free_edge_prescribed > 0 ? "prescribed places" : "forward result", d_median, d_max);
     }
     json_object_set_new(meta, "augmentation_history", passes);
     passes = NULL;
@@ -488,7 +505,8 @@ cleanup:
     fin_free(omitted);
     fin_newton_result_free(&result);
     fin_enforcement_destroy(&enforcement);
-    fin_edge_slide_destroy(&slide);
+    fin_edge_slide_destroy(&edge_slide);
+    fin_free(curve);
     fin_model_destroy(&model);
     fin_mesh_destroy(&out);
     fin_mesh_destroy(&forward);

@@ -225,20 +225,11 @@ cleanup:
     return status;
 }
 
-/* [loads] prescribed_free_edge: the free-edge nodes (not on the annulus) follow
- * the displacement of @p path. */
-static int prescribe_free_edge(const fin_config *cfg, fin_model *model, const fin_mesh *mesh,
-                               const char *mesh_path, const char *path, size_t *count)
+int fin_setup_read_free_edge(const char *path, const fin_mesh *mesh, const char *mesh_path, double **out)
 {
     int status = FIN_OK;
     fin_mesh *source = NULL;
-    int *fe = NULL, *an = NULL;
-    size_t n_fe = 0, n_an = 0;
-    *count = 0;
-    if (!path)
-        return fin_error(FIN_ERR_USAGE, "%s: [loads] prescribed_free_edge = yes needs --free-edge FILE "
-                                        "(a mesh on the same points with a point array \"displacement\")",
-                         fin_config_path(cfg)[0] ? fin_config_path(cfg) : "settings");
+    *out = NULL;
     FIN_TRY(fin_mesh_read(path, &source));
     fin_array *u = fin_mesh_point_array(source, "free_edge_displacement");
     if (!u)
@@ -254,12 +245,38 @@ static int prescribe_free_edge(const fin_config *cfg, fin_model *model, const fi
             status = fin_error(FIN_ERR_INPUT, "%s: displacement of point %zu is not finite", path, i / 3);
             goto cleanup;
         }
+    *out = fin_malloc(3 * mesh->n_points * sizeof **out + 1);
+    if (!*out) {
+        status = fin_error(FIN_ERR_MEMORY, "%s: out of memory", path);
+        goto cleanup;
+    }
+    memcpy(*out, u->reals, 3 * mesh->n_points * sizeof **out);
+cleanup:
+    fin_mesh_destroy(&source);
+    return status;
+}
+
+/* [loads] prescribed_free_edge: the free-edge nodes (not on the annulus) follow
+ * the displacement of @p path. */
+static int prescribe_free_edge(const fin_config *cfg, fin_model *model, const fin_mesh *mesh,
+                               const char *mesh_path, const char *path, size_t *count)
+{
+    int status = FIN_OK;
+    double *u = NULL;
+    int *fe = NULL, *an = NULL;
+    size_t n_fe = 0, n_an = 0;
+    *count = 0;
+    if (!path)
+        return fin_error(FIN_ERR_USAGE, "%s: [loads] prescribed_free_edge = yes needs --free-edge FILE "
+                                        "(a mesh on the same points with a point array \"displacement\")",
+                         fin_config_path(cfg)[0] ? fin_config_path(cfg) : "settings");
+    FIN_TRY(fin_setup_read_free_edge(path, mesh, mesh_path, &u));
     FIN_TRY(fin_loads_tagged_nodes(mesh, "free_edge", &fe, &n_fe));
     FIN_TRY(fin_loads_tagged_nodes(mesh, "annulus", &an, &n_an));
     for (size_t a = 0; a < mesh->n_points; a++)
         if (fe[a] && !an[a]) {
             for (int k = 0; k < 3; k++)
-                fin_model_fix(model, a, k, u->reals[3 * a + k]);
+                fin_model_fix(model, a, k, u[3 * a + k]);
             (*count)++;
         }
     if (*count == 0)
@@ -267,7 +284,7 @@ static int prescribe_free_edge(const fin_config *cfg, fin_model *model, const fi
 cleanup:
     fin_free(fe);
     fin_free(an);
-    fin_mesh_destroy(&source);
+    fin_free(u);
     return status;
 }
 

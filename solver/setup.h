@@ -34,6 +34,14 @@ typedef struct fin_setup_info {
 int fin_setup_material(const fin_config *config, fin_material *material);
 
 /**
+ * The free-edge displacement of @p path (finesse-annulus --free-edge: point
+ * array "free_edge_displacement" or "displacement", 3 components, finite) on
+ * the points of @p mesh (read from @p mesh_path, for the message): 3 per
+ * point into *@p out (fin_free).  An error naming the file otherwise.
+ */
+int fin_setup_read_free_edge(const char *path, const fin_mesh *mesh, const char *mesh_path, double **out);
+
+/**
  * The model of @p mesh with the case's section, annulus constraint (pinned,
  * or prescribed from @p annulus_path: point array "annulus_displacement" or
  * "displacement" on the mesh's points), follower pressure and CEF.  Not

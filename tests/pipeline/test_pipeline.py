@@ -238,6 +238,59 @@ def check_free_edge_curve_chain(tmp):
     fin = run_step.role_sets("finesse", ini3, BIN, run_dir)
     check(fin[:2] == ["--free-edge", os.path.join(run_dir, "free_edge.vtkhdf")] and "chordae.enabled=no" not in fin
           and not any(x.startswith("loads.pressure") for x in fin), "real finesse role: %s" % fin)
+    check_enforce_curve_chain(tmp, run_step, study, case_dir)
+
+
+def check_enforce_curve_chain(tmp, run_step, study, case_dir):
+    """[pipeline] enforce_free_edge_curve after a CEF run: case-info says FREE_EDGE
+    enforce; the chain maps the free edge (after the target) before the enforcement
+    and not before the forward run; the forward run keeps its CEF and gets no
+    --free-edge; the enforcement gets --free-edge DIR/free_edge.vtkhdf and
+    enforce.free_edge=slide (and stops with a message naming the file before it
+    exists); the target step carries the systolic curve.  With a prescribed free edge
+    (finesse_chordae = free-edge-curve) the key changes nothing.  A real case with its
+    CEF: the same, from its own curves."""
+    run_dir = os.path.join(tmp, "efc-runs", "tc3efc")
+    os.makedirs(run_dir)
+    ini = variant_case(study, os.path.join(ROOT, "configs", "tc3.ini"), os.path.join(case_dir, "tc3efc.ini"),
+                       {("pipeline", "enforce_free_edge_curve"): "yes"})
+    info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), ini], capture_output=True, text=True)
+    check(info.stdout.split()[5:] == ["enforce"], "case-info enforce_free_edge_curve: %s" % info.stdout)
+    r = make(os.path.join(tmp, "efc-runs"), "-n", "CASE=" + ini)
+    steps = steps_run(r.stdout)
+    check(r.returncode == 0 and "free_edge" in steps and "enforce" in steps and
+          steps.index("target") < steps.index("free_edge") < steps.index("enforce"),
+          "enforce_free_edge_curve chain: steps %s (exit %d, %s)" % (steps, r.returncode, r.stderr[-500:]))
+    # the forward run does not wait for the map (make -n lists the forward run before it)
+    check("forward" in steps and steps.index("forward") < steps.index("free_edge"),
+          "enforce_free_edge_curve: the forward run waits for the free-edge map: %s" % steps)
+    target = run_step.role_sets("target", ini, BIN, run_dir)
+    check("--free-edge-curve" in target, "enforce_free_edge_curve target role: %s" % target)
+    fin = run_step.role_sets("finesse", ini, BIN, run_dir)
+    check("--free-edge" not in fin and any(x.startswith("loads.cef_force") for x in fin),
+          "enforce_free_edge_curve forward role: %s" % fin)
+    stopped, err = role_stops(run_step, "enforce", ini, run_dir)
+    check(stopped and "free_edge.vtkhdf" in err, "enforce role before free_edge.vtkhdf: stopped %s, %r"
+          % (stopped, err))
+    with open(os.path.join(run_dir, "free_edge.vtkhdf"), "w") as f:
+        f.write("stand-in")
+    enf = run_step.role_sets("enforce", ini, BIN, run_dir)
+    check(enf[:2] == ["--free-edge", os.path.join(run_dir, "free_edge.vtkhdf")] and "enforce.free_edge=slide" in enf
+          and any(x.startswith("loads.cef_force") for x in enf), "enforce role: %s" % enf)
+    # with a prescribed edge the enforcement reads the same options as the forward run
+    ini_p = variant_case(study, ini, os.path.join(case_dir, "tc3efp.ini"),
+                         {("pipeline", "finesse_chordae"): "free-edge-curve"})
+    check(run_step.role_sets("enforce", ini_p, BIN, run_dir) == run_step.role_sets("finesse", ini_p, BIN, run_dir),
+          "enforce role with a prescribed edge differs from the forward's")
+    ini_r = variant_case(study, os.path.join(ROOT, "pipeline", "cases", "texas-healthy", "case.ini"),
+                         os.path.join(case_dir, "realefc.ini"),
+                         {("pipeline", "enforce_free_edge_curve"): "yes", ("case", "systolic_free_edge"): "fe.mrk.json"})
+    info = subprocess.run([os.path.join(ROOT, "pipeline", "case-info"), ini_r], capture_output=True, text=True)
+    check(info.stdout.split()[5:] == ["enforce"], "case-info, real case with enforce_free_edge_curve: %s" % info.stdout)
+    enf = run_step.role_sets("enforce", ini_r, BIN, run_dir)
+    fin = run_step.role_sets("finesse", ini_r, BIN, run_dir)
+    check(enf[:2] == ["--free-edge", os.path.join(run_dir, "free_edge.vtkhdf")] and "--free-edge" not in fin,
+          "real case, enforce_free_edge_curve: enforce %s, forward %s" % (enf, fin))
 
 
 def main():

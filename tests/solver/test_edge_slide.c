@@ -8,13 +8,23 @@
  * must match them to 1e-7 relative (h = 1e-6 mm on coordinates of order 10 mm,
  * round-off ~ 1e-16 * 10 / 1e-6 = 1e-9).
  *
+ * The curve mode (after a CEF run) on a plate: the pull on nodes off the curve
+ * is ramp(t) k (P - x), k = scale eps A_node, with A_node a quarter of each
+ * adjoining cell (closed form of the uniform plate); a free-edge node with a
+ * fixed translation is refused.
+ *
  * Copyright (C) 2026 the Finesse authors. GPL-3.0-or-later.
  */
+#include "config.h"
 #include "edge_slide.h"
+#include "log.h"
+#include "mesh_gen.h"
+#include "setup.h"
 #include "test.h"
 
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* A bent polyline in space: six vertices on a helix of radius 10 mm. */
 static void helix(double *segments, size_t *n)
@@ -101,4 +111,70 @@ static void test_pull_tangent_fd(void)
                               "exact up to round-off)", worst);
 }
 
-TEST_MAIN(TEST(test_pull_closed_form), TEST(test_pull_tangent_fd))
+/* 4 x 4 plate of side 8 mm, annulus the bottom row, free edge the top row; the
+ * curve is the top row moved by (0, d, 0). */
+static void test_curve_mode_plate(void)
+{
+    const double L = 8.0, d = 0.3, eps = 2.0, scale = 5.0, cell = (L / 4) * (L / 4);
+    fin_mesh *mesh = NULL;
+    fin_config *cfg = NULL;
+    fin_model *model = NULL;
+    fin_setup_info info;
+    fin_edge_slide *slide = NULL;
+    fin_array *an = NULL, *fe = NULL;
+    TEST_OK(test_mesh_strip(L, L, 4, 4, &mesh));
+    TEST_OK(fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an));
+    TEST_OK(fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe));
+    double *u = calloc(3 * mesh->n_points, sizeof *u);
+    for (size_t a = 0; a < mesh->n_points; a++) {
+        an->ints[a] = mesh->points[3 * a + 1] < 1e-9;
+        fe->ints[a] = mesh->points[3 * a + 1] > L - 1e-9;
+        u[3 * a + 1] = d;
+    }
+    TEST_OK(fin_config_create_default(&cfg));
+    TEST_OK(fin_setup_model(cfg, mesh, "plate", NULL, NULL, &model, &info));
+    TEST_OK(fin_edge_slide_create_curve(model, mesh, u, eps, scale, 1, &slide));
+    TEST_CHECK(slide->n_nodes == 5 && slide->n_segments == 4, "curve mode: %zu nodes, %zu segments (5, 4 expected)",
+               slide->n_nodes, slide->n_segments);
+    TEST_OK(fin_model_finalize(model));
+    double *R = calloc((size_t)model->n_eq + 1, sizeof *R);
+    const double times[2] = {0.3, 1.7}, ramps[2] = {0.3, 1.0}; /* ramp(t) = t, clamped to [0, 1] */
+    for (int k = 0; k < 2; k++) {
+        memset(R, 0, (size_t)model->n_eq * sizeof *R);
+        TEST_OK(fin_edge_slide_assemble(slide, model, model->state, times[k], R, 0));
+        double worst = 0.0;
+        for (size_t i = 0; i < slide->n_nodes; i++) {
+            size_t a = (size_t)slide->node[i];
+            double x = mesh->points[3 * a];
+            /* corners touch one cell, the others two: A = cell / 4 or cell / 2 */
+            double area = (x < 1e-9 || x > L - 1e-9) ? 0.25 * cell : 0.5 * cell;
+            double expect = -ramps[k] * scale * eps * area * d; /* R = -f, f = k (P - x) = k (0, d, 0) */
+            for (int c = 0; c < 3; c++) {
+                int64_t eq = model->eq[6 * a + (size_t)c];
+                TEST_CHECK(eq >= 0, "curve mode: node %zu dof %d is not free", a, c);
+                if (eq >= 0)
+                    worst = fmax(worst, fabs(R[eq] - (c == 1 ? expect : 0.0)));
+            }
+        }
+        TEST_CHECK(worst < 1e-12, "curve mode at t = %g: largest departure from ramp k (P - x): %.3g N",
+                   times[k], worst);
+    }
+    free(R);
+    fin_edge_slide_destroy(&slide);
+    fin_model_destroy(&model);
+    /* a free-edge node whose translation is fixed cannot be pulled */
+    TEST_OK(fin_setup_model(cfg, mesh, "plate", NULL, NULL, &model, &info));
+    size_t corner = 0;
+    for (size_t a = 0; a < mesh->n_points; a++)
+        if (fe->ints[a])
+            corner = a;
+    fin_model_fix(model, corner, 1, 0.0);
+    int rc = fin_edge_slide_create_curve(model, mesh, u, eps, scale, 1, &slide); /* (prints its error) */
+    TEST_CHECK(rc != FIN_OK && slide == NULL, "curve mode: a fixed free-edge node was accepted");
+    fin_model_destroy(&model);
+    fin_config_destroy(&cfg);
+    fin_mesh_destroy(&mesh);
+    free(u);
+}
+
+TEST_MAIN(TEST(test_pull_closed_form), TEST(test_pull_tangent_fd), TEST(test_curve_mode_plate))

@@ -806,9 +806,111 @@ static void test_enforce_sliding_free_edge(void)
     TEST_CHECK(strstr(log, "nothing slides") != NULL, "no warning that nothing slides: %s", log);
 }
 
+/* The curve mode's plate: annulus on the bottom row (y = 0), free edge on the
+ * top row (y = L), the forward state at rest (a CEF run that left the edge
+ * where it was), and a free-edge file whose curve is the top row moved by
+ * (0, delta, 0). */
+static int curve_files(const char *dir, double delta, char *forward, char *free_edge, char *target)
+{
+    fin_mesh *mesh = NULL;
+    int status = test_mesh_strip(PLATE_L, PLATE_L, PLATE_N, PLATE_N, &mesh);
+    fin_array *an = NULL, *fe = NULL, *u = NULL;
+    if (!status)
+        status = fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an);
+    if (!status)
+        status = fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe);
+    if (!status)
+        status = fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u);
+    for (size_t a = 0; !status && a < mesh->n_points; a++) {
+        an->ints[a] = mesh->points[3 * a + 1] < 1e-9;
+        fe->ints[a] = mesh->points[3 * a + 1] > PLATE_L - 1e-9;
+    }
+    snprintf(forward, 512, "%s/curve-forward.vtkhdf", dir);
+    if (!status)
+        status = fin_mesh_write(mesh, forward, FIN_SPACE_LPS);
+    for (size_t a = 0; !status && a < mesh->n_points; a++)
+        u->reals[3 * a + 1] = delta;
+    snprintf(free_edge, 512, "%s/curve-free-edge.vtkhdf", dir);
+    if (!status)
+        status = fin_mesh_write(mesh, free_edge, FIN_SPACE_LPS);
+    fin_mesh_destroy(&mesh);
+    snprintf(target, 512, "%s/curve-plane.stl", dir);
+    if (!status)
+        status = write_target(target, -2.0, 12.0, 0.0, 7, 0);
+    return status;
+}
+
+/* free_edge = slide after a CEF run: the free edge pulled onto the curve of
+ * --free-edge.  With nu = 0 the compressible neo-Hookean plate pulled along y by
+ * its top edge has no lateral contraction, so the state is uniform: stretch
+ * lambda = 1 + delta / L, E1 = (lambda^2 - 1) / 2 = 0.05125 (delta / L = 0.05).
+ * The pull is a penalty: the edge stops short of the curve by F / k, F ~ E h
+ * (lambda - 1) L = 0.025 N against k ~ 100 x eps x A (eps = E / h = 2 MPa/mm,
+ * A = L x 0.5 mm on the row): ~ 2.5e-5 mm, a relative strain error ~ 1e-3; the
+ * bounds below allow 1e-2.  Without the pull (held, or no file) E = 0. */
+static void test_enforce_curve_after_cef(void)
+{
+    const char *dir = test_tmp_dir();
+    const double delta = 0.5, lambda = 1.0 + delta / PLATE_L, e_exact = 0.5 * (lambda * lambda - 1.0);
+    char forward[512], free_edge[512], target[512], ini[512], out[512], log[8192], sets[1600];
+    TEST_OK(curve_files(dir, delta, forward, free_edge, target));
+    snprintf(ini, sizeof ini, "%s/curve-case.ini", dir);
+    write_text(ini, plate_case);
+    for (int mode = 0; mode < 3; mode++) { /* 0 slide with the file, 1 held with it, 2 slide without */
+        snprintf(out, sizeof out, "%s/curve%d.vtkhdf", dir, mode);
+        snprintf(sets, sizeof sets, "%s%s --set enforce.augmented=no --set material.poisson_ratio=0 "
+                 "--set enforce.free_edge=%s", mode < 2 ? "--free-edge " : "", mode < 2 ? free_edge : "",
+                 mode == 1 ? "held" : "slide");
+        /* (not -q: the warnings are the point of modes 1 and 2) */
+        int rc = test_run(log, sizeof log, "%s/finesse-enforce %s %s -c %s -o %s %s", test_bin_dir(), forward,
+                          target, ini, out, sets);
+        TEST_CHECK(rc == 0, "curve mode %d: exit %d: %s", mode, rc, log);
+        fin_mesh *m = NULL;
+        TEST_OK(read_result(out, &m));
+        const fin_array *e1 = fin_mesh_cell_array(m, "E1"), *u = point_array(m, "displacement");
+        json_t *fe = json_object_get(json_object_get(m->metadata, "enforce"), "free_edge_slide");
+        TEST_CHECK(e1 != NULL && u != NULL, "curve mode %d: no E1 or displacement", mode);
+        if (mode == 0 && e1 && u) {
+            double worst = 0.0, worst_u = 0.0;
+            for (size_t e = 0; e < m->n_cells; e++)
+                worst = fmax(worst, fabs(e1->reals[e] - e_exact));
+            for (size_t a = 0; a < m->n_points; a++) /* uniform stretch: u_y = (lambda - 1) y, u_x = 0 */
+                worst_u = fmax(worst_u, fabs(u->reals[3 * a + 1] - (lambda - 1.0) * m->points[3 * a + 1]) +
+                                            fabs(u->reals[3 * a]) + fabs(u->reals[3 * a + 2]));
+            TEST_CHECK(worst < 1e-2 * e_exact, "pulled onto the curve: largest |E1 - %.5f| %.3g (bound 1e-2 of "
+                       "it: the pull's penalty)", e_exact, worst);
+            TEST_CHECK(worst_u < 1e-2 * delta, "pulled onto the curve: largest departure from the uniform stretch "
+                       "%.3g mm", worst_u);
+            TEST_CHECK(fe != NULL, "pulled onto the curve: no free_edge_slide in the metadata");
+            TEST_CHECK(json_integer_value(json_object_get(fe, "nodes")) == PLATE_N + 1,
+                       "pulled onto the curve: %lld nodes, %d expected (the whole top row)",
+                       (long long)json_integer_value(json_object_get(fe, "nodes")), PLATE_N + 1);
+            TEST_CLOSE(json_real_value(json_object_get(fe, "moved_median")), delta, 1e-2, 0.0,
+                       "pulled onto the curve: the edge moved delta from the forward result");
+            TEST_CHECK(strstr(json_string_value(json_object_get(fe, "mode")), "CEF") != NULL,
+                       "pulled onto the curve: mode '%s'", json_string_value(json_object_get(fe, "mode")));
+            TEST_CHECK(strstr(log, "warning") == NULL, "pulled onto the curve: a warning: %s", log);
+        }
+        if (mode > 0 && e1) {
+            double worst = 0.0;
+            for (size_t e = 0; e < m->n_cells; e++)
+                worst = fmax(worst, fabs(e1->reals[e]));
+            TEST_CHECK(worst < 1e-6, "curve mode %d: nothing pulls, yet largest |E1| %.3g", mode, worst);
+            TEST_CHECK(fe == NULL, "curve mode %d: free_edge_slide in the metadata", mode);
+        }
+        if (mode == 1)
+            TEST_CHECK(strstr(log, "not prescribed") != NULL, "held with --free-edge: no warning that the "
+                       "file is not used: %s", log);
+        if (mode == 2)
+            TEST_CHECK(strstr(log, "nothing slides") != NULL, "slide without a file: no warning: %s", log);
+        fin_mesh_destroy(&m);
+    }
+}
+
 TEST_MAIN(TEST(test_enforce_penalty_balance), TEST(test_enforce_flipped_and_output),
           TEST(test_enforce_omitted_region), TEST(test_enforce_annulus_band),
           TEST(test_enforce_own_contact_and_damping),
           TEST(test_enforce_partial_target),
           TEST(test_enforce_far_target), TEST(test_enforce_leaflet_matching),
-          TEST(test_enforce_bad_settings), TEST(test_enforce_sliding_free_edge))
+          TEST(test_enforce_bad_settings), TEST(test_enforce_sliding_free_edge),
+          TEST(test_enforce_curve_after_cef))
