@@ -449,6 +449,19 @@ def main():
                 check(study.ini_get(lines, "material", "c0") == "0.11 MPa" and
                       study.ini_get(lines, "mesh", "element_size") == "4.5 mm",
                       "study --set: %s lacks c0 0.11 MPa / element_size 4.5 mm" % ini)
+            # A truth that fails (one Newton iteration per step, no step below 0.5) fails
+            # once: the variants sharing it are left out of the study's last make
+            # instead of running it again, and the study exits non-zero.
+            frun = os.path.join(tmp, "study-fail")
+            r3 = subprocess.run([os.path.join(ROOT, "pipeline", "study"), "pressure", "--cases", case, "--runs", frun,
+                                 "-j", "2", "--bin", BIN, "--build", BUILD, "--samples", "2",
+                                 "--set", "mesh.element_size=4.5 mm; solver.max_iterations=1; "
+                                 "solver.static_min_step=0.5"], capture_output=True, text=True, env=env)
+            runs_of_truth = r3.stdout.count("TRUTH   " + os.path.join(frun, "study-pressure", "tiny-pressure-0"))
+            check(r3.returncode != 0 and r3.stdout.count("left out: its truth or forward run failed") == 2
+                  and runs_of_truth == 1,
+                  "study with a failing truth: exit %d, truth run %d times, stdout %s" % (
+                      r3.returncode, runs_of_truth, r3.stdout[-1500:]))
             r2 = subprocess.run([os.path.join(ROOT, "pipeline", "study"), "pressure", "--cases", case, "--runs", srun,
                                  "--set", "c0 = 1"], capture_output=True, text=True, env=env)
             check(r2.returncode == 2 and "SECTION.KEY=VALUE" in r2.stderr, "study --set without a section: %d %s"
