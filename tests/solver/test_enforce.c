@@ -696,24 +696,35 @@ static void test_enforce_bad_settings(void)
  * translates rigidly by d, which meets every constraint (annulus, the curve,
  * the target plane z = 0 through the plate) with no strain: the closed form
  * is u = (d, 0, 0) everywhere and E = 0. */
+/* The plate with point arrays "annulus" (the sides of @p annulus_sides: the
+ * bottom row, and with 3 the left and right columns too), "free_edge" (the top
+ * row) and a zero "displacement". */
+static int tagged_plate(int annulus_sides, fin_mesh **mesh, fin_array **an, fin_array **fe, fin_array **u)
+{
+    int status = test_mesh_strip(PLATE_L, PLATE_L, PLATE_N, PLATE_N, mesh);
+    if (!status)
+        status = fin_mesh_add_point_array(*mesh, "annulus", FIN_ARRAY_INT, 1, an);
+    if (!status)
+        status = fin_mesh_add_point_array(*mesh, "free_edge", FIN_ARRAY_INT, 1, fe);
+    if (!status)
+        status = fin_mesh_add_point_array(*mesh, "displacement", FIN_ARRAY_REAL, 3, u);
+    for (size_t a = 0; !status && a < (*mesh)->n_points; a++) {
+        double x = (*mesh)->points[3 * a], y = (*mesh)->points[3 * a + 1];
+        (*an)->ints[a] = y < 1e-9 || (annulus_sides == 3 && (x < 1e-9 || x > PLATE_L - 1e-9));
+        (*fe)->ints[a] = y > PLATE_L - 1e-9;
+        memset((*u)->reals + 3 * a, 0, 3 * sizeof *(*u)->reals);
+    }
+    return status;
+}
+
 static int slide_files(const char *dir, double d, char *forward, char *annulus, char *free_edge, char *target)
 {
     fin_mesh *mesh = NULL;
-    int status = test_mesh_strip(PLATE_L, PLATE_L, PLATE_N, PLATE_N, &mesh);
     fin_array *an = NULL, *fe = NULL, *u = NULL;
-    if (!status)
-        status = fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an);
-    if (!status)
-        status = fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe);
-    if (!status)
-        status = fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u);
+    int status = tagged_plate(3, &mesh, &an, &fe, &u);
     for (size_t a = 0; !status && a < mesh->n_points; a++) {
-        double x = mesh->points[3 * a], y = mesh->points[3 * a + 1];
-        an->ints[a] = x < 1e-9 || y < 1e-9 || x > PLATE_L - 1e-9;
-        fe->ints[a] = y > PLATE_L - 1e-9;
         /* the forward state: everything moved by d but the free edge between the corners */
         u->reals[3 * a] = fe->ints[a] && !an->ints[a] ? 0.0 : d;
-        u->reals[3 * a + 1] = u->reals[3 * a + 2] = 0.0;
     }
     snprintf(forward, 512, "%s/slide-forward.vtkhdf", dir);
     if (!status)
@@ -813,18 +824,8 @@ static void test_enforce_sliding_free_edge(void)
 static int curve_files(const char *dir, double delta, char *forward, char *free_edge, char *target)
 {
     fin_mesh *mesh = NULL;
-    int status = test_mesh_strip(PLATE_L, PLATE_L, PLATE_N, PLATE_N, &mesh);
     fin_array *an = NULL, *fe = NULL, *u = NULL;
-    if (!status)
-        status = fin_mesh_add_point_array(mesh, "annulus", FIN_ARRAY_INT, 1, &an);
-    if (!status)
-        status = fin_mesh_add_point_array(mesh, "free_edge", FIN_ARRAY_INT, 1, &fe);
-    if (!status)
-        status = fin_mesh_add_point_array(mesh, "displacement", FIN_ARRAY_REAL, 3, &u);
-    for (size_t a = 0; !status && a < mesh->n_points; a++) {
-        an->ints[a] = mesh->points[3 * a + 1] < 1e-9;
-        fe->ints[a] = mesh->points[3 * a + 1] > PLATE_L - 1e-9;
-    }
+    int status = tagged_plate(1, &mesh, &an, &fe, &u);
     snprintf(forward, 512, "%s/curve-forward.vtkhdf", dir);
     if (!status)
         status = fin_mesh_write(mesh, forward, FIN_SPACE_LPS);
