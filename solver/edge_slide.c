@@ -91,13 +91,15 @@ static int build(fin_model *model, const fin_mesh *mesh, const double *curve_u, 
         status = fin_error(FIN_ERR_MEMORY, "sliding free edge: out of memory");
         goto cleanup;
     }
+    /* the curve's end nodes on the annulus are where the annulus motion puts them */
     s->n_segments = n_seg;
     for (size_t i = 0; i < n_seg; i++)
         for (int end = 0; end < 2; end++) {
             size_t a = (size_t)seg[2 * i + (size_t)end];
-            for (int k = 0; k < 3; k++)
-                s->segments[6 * i + 3 * (size_t)end + (size_t)k] =
-                    model->X[3 * a + (size_t)k] + curve_u[3 * a + (size_t)k];
+            for (size_t k = 0; k < 3; k++) {
+                double u = an[a] ? model->prescribed[6 * a + k] : curve_u[3 * a + k];
+                s->segments[6 * i + 3 * (size_t)end + k] = model->X[3 * a + k] + u;
+            }
         }
     fin_mesh_node_areas(mesh, NULL, area);
     for (size_t a = 0; a < mesh->n_points; a++) {

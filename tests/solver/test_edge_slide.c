@@ -162,6 +162,32 @@ static void test_curve_mode_plate(void)
     free(R);
     fin_edge_slide_destroy(&slide);
     fin_model_destroy(&model);
+    /* a free-edge node on the annulus: not pulled, and the curve ends where the annulus
+     * motion puts it (here 0.7 mm along z), not at the file's place */
+    size_t top_left = 0;
+    for (size_t a = 0; a < mesh->n_points; a++)
+        if (fe->ints[a] && mesh->points[3 * a] < 1e-9)
+            top_left = a;
+    an->ints[top_left] = 1;
+    TEST_OK(fin_setup_model(cfg, mesh, "plate", NULL, NULL, &model, &info));
+    for (int c = 0; c < 3; c++)
+        fin_model_fix(model, top_left, c, c == 2 ? 0.7 : 0.0);
+    TEST_OK(fin_edge_slide_create_curve(model, mesh, u, eps, scale, 1, &slide));
+    int found = 0;
+    for (size_t i = 0; i < slide->n_segments; i++)
+        for (int end = 0; end < 2; end++) {
+            const double *p = slide->segments + 6 * i + 3 * end;
+            if (fabs(p[0] - mesh->points[3 * top_left]) < 1e-12 && fabs(p[1] - L) < 1e-12) {
+                found = 1;
+                TEST_CHECK(fabs(p[2] - 0.7) < 1e-12, "curve mode: the annulus end of the curve at z = %g, 0.7 "
+                           "(the annulus motion) expected", p[2]);
+            }
+        }
+    TEST_CHECK(found && slide->n_nodes == 4, "curve mode with an annulus corner: end found %d, %zu nodes (4 "
+               "expected)", found, slide->n_nodes);
+    fin_edge_slide_destroy(&slide);
+    fin_model_destroy(&model);
+    an->ints[top_left] = 0;
     /* a free-edge node whose translation is fixed cannot be pulled */
     TEST_OK(fin_setup_model(cfg, mesh, "plate", NULL, NULL, &model, &info));
     size_t corner = 0;
