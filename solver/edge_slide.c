@@ -58,13 +58,16 @@ void fin_edge_slide_destroy(fin_edge_slide **slide)
     *slide = NULL;
 }
 
-/* The common part of both modes: the curve through X + @p curve_u at the
- * free-edge segments' end nodes; each free-edge node off the annulus pulled
- * with k = scale * penalty * A_node.  @p release: the prescribed mode (the node
- * must be prescribed and is freed); else the node must be free already. */
-static int build(fin_model *model, const fin_mesh *mesh, const double *curve_u, int release, double penalty,
-                 double scale, fin_edge_slide **out)
+/* The common part of both modes: the curve through X + u at the free-edge
+ * segments' end nodes, u = @p curve_u (3 per point; the annulus ends: the
+ * annulus motion), or with @p curve_u NULL the prescribed mode's prescribed
+ * displacement; each free-edge node off the annulus pulled with
+ * k = scale * penalty * A_node.  Prescribed mode: the node must be prescribed
+ * and is released; curve mode: it must be free already. */
+static int build(fin_model *model, const fin_mesh *mesh, const double *curve_u, double penalty, double scale,
+                 fin_edge_slide **out)
 {
+    const int release = curve_u == NULL;
     int status = FIN_OK;
     int64_t *seg = NULL;
     int *fe = NULL, *an = NULL;
@@ -97,7 +100,7 @@ static int build(fin_model *model, const fin_mesh *mesh, const double *curve_u, 
         for (int end = 0; end < 2; end++) {
             size_t a = (size_t)seg[2 * i + (size_t)end];
             for (size_t k = 0; k < 3; k++) {
-                double u = an[a] ? model->prescribed[6 * a + k] : curve_u[3 * a + k];
+                double u = release || an[a] ? model->prescribed[6 * a + k] : curve_u[3 * a + k];
                 s->segments[6 * i + 3 * (size_t)end + k] = model->X[3 * a + k] + u;
             }
         }
@@ -148,21 +151,15 @@ int fin_edge_slide_create(fin_model *model, const fin_mesh *mesh, double penalty
 {
     /* the curve: the segments' end nodes where the forward run put them (every
      * free-edge node is constrained: prescribed edge, or annulus) */
-    double *u = fin_malloc(3 * mesh->n_points * sizeof *u + 1);
-    if (!u)
-        return fin_error(FIN_ERR_MEMORY, "sliding free edge: out of memory");
-    for (size_t a = 0; a < mesh->n_points; a++)
-        for (size_t k = 0; k < 3; k++)
-            u[3 * a + k] = model->prescribed[6 * a + k];
-    int status = build(model, mesh, u, 1, penalty, scale, out);
-    fin_free(u);
-    return status;
+    return build(model, mesh, NULL, penalty, scale, out);
 }
 
 int fin_edge_slide_create_curve(fin_model *model, const fin_mesh *mesh, const double *curve_displacement,
                                 double penalty, double scale, int ramp, fin_edge_slide **out)
 {
-    int status = build(model, mesh, curve_displacement, 0, penalty, scale, out);
+    if (!curve_displacement)
+        return fin_error(FIN_ERR_INTERNAL, "sliding free edge: the curve mode needs the curve's displacement");
+    int status = build(model, mesh, curve_displacement, penalty, scale, out);
     if (status == FIN_OK)
         (*out)->ramp = ramp;
     return status;
